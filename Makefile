@@ -1,0 +1,38 @@
+# Every target that runs something first makes sure .venv is current; a second call with
+# nothing changed costs one timestamp check.
+PY := .venv/bin/python
+export MUJOCO_GL ?= egl
+export OMP_NUM_THREADS ?= 1
+
+.PHONY: run test test-fast tui bench lint clean
+
+.venv/.stamp: pyproject.toml
+	test -x $(PY) || python3 -m venv .venv
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q torch==2.13.0
+	$(PY) -m pip install -q -e '.[test]'
+	touch $@
+
+run: .venv/.stamp
+	.venv/bin/hri run-all
+
+test: .venv/.stamp
+	.venv/bin/ruff check .
+	.venv/bin/lint-imports
+	$(PY) -m pytest -q
+
+test-fast: .venv/.stamp
+	$(PY) -m pytest -q -m "not slow"
+
+tui: .venv/.stamp
+	.venv/bin/hri tui
+
+bench: .venv/.stamp
+	for b in benchmarks/*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+
+lint: .venv/.stamp
+	.venv/bin/ruff check .
+	.venv/bin/lint-imports
+
+clean:
+	rm -rf .venv runs .pytest_cache

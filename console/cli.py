@@ -1,0 +1,70 @@
+"""`hri`: one command with subcommands.
+
+Each module in `console/commands/` adds its own subcommands through `register(sub)` (and
+`hri data <kind>` generators through `register_data(sub)`), so a scenario brings its
+commands without editing this file. Exit codes: 0 ok, 1 the experiment failed, 2 user
+error (one line on stderr, no traceback), 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import pkgutil
+import sys
+from collections.abc import Sequence
+
+from common.errors import UserError
+
+EXIT_OK, EXIT_FAILED, EXIT_USER, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors as a `UserError` (exit 2, one line)."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UserError(f"{self.prog}: {message}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="hri", description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true",
+                        help="print exactly one JSON object on stdout (logs go to stderr)")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    data = sub.add_parser("data", help="generate synthetic recordings in real device formats")
+    data_sub = data.add_subparsers(dest="kind", metavar="KIND", parser_class=_Parser,
+                                   required=True)
+    import console.commands as commands
+
+    for info in sorted(pkgutil.iter_modules(commands.__path__), key=lambda m: m.name):
+        module = importlib.import_module(f"console.commands.{info.name}")
+        if hasattr(module, "register"):
+            module.register(sub)
+        if hasattr(module, "register_data"):
+            module.register_data(data_sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        if not argv and sys.stdin.isatty() and sys.stdout.isatty():
+            argv = ["tui"]
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if not getattr(args, "handler", None):
+            parser.print_help()
+            return EXIT_USER
+        return int(args.handler(args) or EXIT_OK)
+    except UserError as exc:
+        print(f"hri: error: {exc}", file=sys.stderr)
+        return EXIT_USER
+    except KeyboardInterrupt:
+        print("hri: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""One module per group of `hri` subcommands; each defines `register(sub)`."""

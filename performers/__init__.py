@@ -1,0 +1,1 @@
+"""Simulated people who write recordings in the real device formats (through `sensors`)."""

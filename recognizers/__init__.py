@@ -1,0 +1,20 @@
+"""Recognizers: feature extractors and scikit-learn style models, registered by name.
+
+A scenario's config names its recognizer by string; `recognizers.get(name)` returns the
+estimator class. Register new models in `REGISTRY` below; `check_recognizer` (in
+`recognizers.check`) runs the conformance checks over every registered one in the tests.
+"""
+
+from __future__ import annotations
+
+from common.registry import Registry
+
+REGISTRY: Registry[type] = Registry("recognizer")
+
+
+def get(name: str) -> type:
+    return REGISTRY.load(name)
+
+
+def names() -> list[str]:
+    return REGISTRY.names()
