@@ -10,6 +10,8 @@ from __future__ import annotations
 from common.registry import Registry
 
 REGISTRY: Registry[type] = Registry("recognizer")
+REGISTRY.register("nearest-mean", "recognizers.nearest_mean:NearestMeanClassifier")
+REGISTRY.register("1nn", "recognizers.nearest_mean:OneNearestNeighbour")
 
 
 def get(name: str) -> type:

@@ -1,0 +1,62 @@
+"""Euclidean nearest-mean classifier (paper §3.2) and the 1-NN it is compared with.
+
+The paper keeps one mean feature vector per gesture class and assigns a test gesture to
+the class whose mean is nearest in Euclidean distance. `NearestMeanClassifier` is
+scikit-learn's `NearestCentroid` with that metric plus `distances`, because `hri
+classify` prints how far the winning mean is. `OneNearestNeighbour` keeps every training
+sample instead (scikit-learn's `KNeighborsClassifier`, k = 1): it can follow a class
+whose samples form several clusters (performers who sign differently) but also follows
+any single outlier.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.distance import cdist
+from sklearn.base import BaseEstimator, ClassifierMixin
+from sklearn.neighbors import KNeighborsClassifier, NearestCentroid
+from sklearn.utils.validation import check_is_fitted, validate_data
+
+
+class NearestMeanClassifier(ClassifierMixin, BaseEstimator):
+    """One mean per class; predict the class of the nearest mean (Euclidean)."""
+
+    def fit(self, X: np.ndarray, y: np.ndarray) -> NearestMeanClassifier:
+        X, y = validate_data(self, X, y)
+        self.centroids_model_ = NearestCentroid(metric="euclidean").fit(X, y)
+        self.classes_ = self.centroids_model_.classes_
+        self.means_ = self.centroids_model_.centroids_
+        return self
+
+    def distances(self, X: np.ndarray) -> np.ndarray:
+        """Euclidean distance of each sample to each class mean → `float[n, n_classes]`."""
+        check_is_fitted(self)
+        X = validate_data(self, X, reset=False)
+        return cdist(X, self.means_)
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        nearest = np.argmin(self.distances(X), axis=1)
+        return self.classes_[nearest]
+
+
+class OneNearestNeighbour(ClassifierMixin, BaseEstimator):
+    """The class of the single nearest training sample (Euclidean)."""
+
+    def fit(self, X: np.ndarray, y: np.ndarray) -> OneNearestNeighbour:
+        X, y = validate_data(self, X, y)
+        self.neighbours_ = KNeighborsClassifier(n_neighbors=1).fit(X, y)
+        self.classes_ = self.neighbours_.classes_
+        return self
+
+    def distances(self, X: np.ndarray) -> np.ndarray:
+        """Distance of each sample to the nearest training sample of each class."""
+        check_is_fitted(self)
+        X = validate_data(self, X, reset=False)
+        train = self.neighbours_._fit_X
+        labels = self.neighbours_.classes_[self.neighbours_._y]
+        full = cdist(X, train)
+        return np.stack([full[:, labels == c].min(axis=1) for c in self.classes_], axis=1)
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        check_is_fitted(self)
+        return self.neighbours_.predict(validate_data(self, X, reset=False))
