@@ -1,0 +1,95 @@
+"""The `Engine` protocol every physics backend satisfies, and the scene settings.
+
+Kept small on purpose (in the spirit of Gymnasium's `Env`): load a robot, command joint
+positions, step, read joint positions, render from a camera, close. Lighting and the
+background belong to `Scene`, passed to each render call, so a performer can vary the
+illumination without touching an engine's internals.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from robots.description import Camera, Robot
+
+TIMESTEP = 1.0 / 240.0  # seconds per physics step, the same in every engine
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Render settings: background colour (0–1 RGB), one directional light (direction it
+    shines *from*, toward the origin), its intensity and the ambient level."""
+
+    background: tuple[float, float, float] = (0.12, 0.13, 0.16)
+    light_direction: tuple[float, float, float] = (1.0, 0.6, 1.4)
+    light_intensity: float = 0.8
+    ambient: float = 0.35
+
+
+@runtime_checkable
+class Engine(Protocol):
+    name: str
+    timestep: float
+
+    @property
+    def joint_names(self) -> list[str]: ...
+
+    def load(self, robot: Robot) -> None: ...
+
+    def set_targets(self, q: np.ndarray) -> None: ...
+
+    def step(self, n: int = 1) -> None: ...
+
+    def joint_positions(self) -> np.ndarray: ...
+
+    def render(self, camera: Camera, width: int, height: int,
+               scene: Scene | None = None) -> np.ndarray: ...
+
+    def reset(self, q: np.ndarray | None = None) -> None: ...
+
+    def close(self) -> None: ...
+
+    def __enter__(self) -> Engine: ...
+
+    def __exit__(self, *exc: object) -> None: ...
+
+
+class EngineBase:
+    """Shared bookkeeping: the loaded robot, target validation, context management."""
+
+    name = "base"
+    timestep = TIMESTEP
+
+    def __init__(self) -> None:
+        self.robot: Robot | None = None
+
+    @property
+    def joint_names(self) -> list[str]:
+        return list(self._robot().joint_names)
+
+    def _robot(self) -> Robot:
+        if self.robot is None:
+            raise RuntimeError(f"{self.name}: load a robot first")
+        return self.robot
+
+    def _checked_targets(self, q: np.ndarray) -> np.ndarray:
+        """Commanded joints → every physical joint, clamped to the robot's limits."""
+        robot = self._robot()
+        q = np.asarray(q, dtype=float)
+        if q.shape != (len(robot.joint_names),):
+            raise ValueError(
+                f"{self.name}: expected {len(robot.joint_names)} joint targets for "
+                f"{robot.name}, got shape {q.shape}"
+            )
+        if not np.all(np.isfinite(q)):
+            raise ValueError(f"{self.name}: joint targets contain NaN or infinity")
+        return robot.expand(robot.clamp(q))
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()

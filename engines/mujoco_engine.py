@@ -1,0 +1,120 @@
+"""MuJoCo backend: the robot's URDF compiled through `MjSpec`, position actuators,
+the `implicitfast` integrator, off-screen rendering through `mujoco.Renderer` (EGL).
+
+Contacts are disabled: the robots are fixed-base and only gesture, and MuJoCo's default
+collisions between non-adjacent links of a hand triple the tracking error.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")
+
+import mujoco
+import numpy as np
+
+from engines.base import TIMESTEP, EngineBase, Scene
+from robots.description import Camera, Robot
+
+
+class MujocoEngine(EngineBase):
+    name = "mujoco"
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.model: mujoco.MjModel | None = None
+        self.data: mujoco.MjData | None = None
+        self._renderers: dict[tuple[int, int], mujoco.Renderer] = {}
+
+    def load(self, robot: Robot) -> None:
+        self.close()
+        spec = mujoco.MjSpec.from_string(robot.to_urdf())
+        spec.option.timestep = TIMESTEP
+        spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        spec.option.gravity = (0.0, 0.0, -9.81)
+        spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        for joint in spec.joints:
+            servo = robot.servo_for(joint.name)
+            joint.damping = [servo.damping, 0.0, 0.0]
+            joint.armature = servo.armature
+        for name in robot.all_joint_names:
+            actuator = spec.add_actuator()
+            actuator.name = name
+            actuator.target = name
+            actuator.trntype = mujoco.mjtTrn.mjTRN_JOINT
+            actuator.set_to_position(kp=robot.servo_for(name).kp)
+            actuator.ctrllimited = 0
+            actuator.forcelimited = 1
+            effort = next(j.effort for j in robot.joints if j.name == name)
+            actuator.forcerange = (-effort, effort)
+        light = spec.worldbody.add_light()
+        light.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
+        light.castshadow = False
+        spec.visual.headlight.active = 0
+        spec.visual.quality.shadowsize = 0
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        self.robot = robot
+        self._qadr = np.array([self.model.joint(n).qposadr[0] for n in robot.all_joint_names])
+        self._commanded = np.array(
+            [robot.all_joint_names.index(n) for n in robot.joint_names])
+        self._lo = np.array([j.lower for j in robot.joints])
+        self._hi = np.array([j.upper for j in robot.joints])
+        self.reset()
+
+    def reset(self, q: np.ndarray | None = None) -> None:
+        robot = self._robot()
+        q = robot.pose("neutral") if q is None else q
+        full = np.clip(self._checked_targets(q), self._lo, self._hi)
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[self._qadr] = full
+        self.data.ctrl[:] = full
+        mujoco.mj_forward(self.model, self.data)
+
+    def set_targets(self, q: np.ndarray) -> None:
+        self.data.ctrl[:] = np.clip(self._checked_targets(q), self._lo, self._hi)
+
+    def step(self, n: int = 1) -> None:
+        mujoco.mj_step(self.model, self.data, nstep=int(n))
+
+    def joint_positions(self) -> np.ndarray:
+        return self.data.qpos[self._qadr[self._commanded]].copy()
+
+    def render(self, camera: Camera, width: int, height: int,
+               scene: Scene | None = None) -> np.ndarray:
+        scene = scene or Scene()
+        key = (int(width), int(height))
+        if key not in self._renderers:
+            self.model.vis.global_.offwidth = max(self.model.vis.global_.offwidth, key[0])
+            self.model.vis.global_.offheight = max(self.model.vis.global_.offheight, key[1])
+            self._renderers[key] = mujoco.Renderer(self.model, height=key[1], width=key[0])
+        renderer = self._renderers[key]
+        direction = -np.asarray(scene.light_direction, dtype=float)
+        self.model.light_dir[0] = direction / np.linalg.norm(direction)
+        self.model.light_diffuse[0] = [scene.light_intensity] * 3
+        # a floor of ambient light keeps every robot pixel off pure black (see below)
+        self.model.light_ambient[0] = [max(scene.ambient, 0.05)] * 3
+        self.model.light_specular[0] = [0.15] * 3
+        self.model.vis.global_.fovy = camera.fovy
+        cam = mujoco.MjvCamera()
+        cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+        cam.lookat[:] = camera.target
+        cam.distance = camera.distance
+        cam.azimuth = camera.azimuth
+        cam.elevation = camera.elevation
+        renderer.update_scene(self.data, cam)
+        renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = 0
+        renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SKYBOX] = 0
+        rgb = renderer.render()
+        # nothing but the robot is drawn and the clear colour is black: paint it over
+        background = np.all(rgb == 0, axis=2)
+        rgb[background] = np.round(np.asarray(scene.background) * 255).astype(np.uint8)
+        return rgb
+
+    def close(self) -> None:
+        for renderer in self._renderers.values():
+            renderer.close()
+        self._renderers.clear()
+        self.model = self.data = None
+        self.robot = None
