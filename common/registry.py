@@ -54,7 +54,7 @@ class Registry(Generic[T]):
             try:
                 self.load(name)
                 out[name] = None
-            except Exception as exc:  # noqa: BLE001 — reported, not hidden
+            except Exception as exc:
                 out[name] = f"{type(exc).__name__}: {exc}"
         return out
 

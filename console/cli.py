@@ -53,7 +53,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         if not argv and sys.stdin.isatty() and sys.stdout.isatty():
             argv = ["tui"]
         parser = build_parser()
-        args = parser.parse_args(argv)
+        args, extra = parser.parse_known_args(argv)
+        if extra and not getattr(args, "accepts_extra", False):
+            parser.error(f"unrecognized arguments: {' '.join(extra)}")
+        args.extra = extra
         if not getattr(args, "handler", None):
             parser.print_help()
             return EXIT_USER

@@ -12,6 +12,7 @@ from scenarios.result import Result
 from scenarios.spec import Scenario
 
 REGISTRY: Registry[Scenario] = Registry("scenario")
+REGISTRY.register("robot-gallery", "scenarios.robot_gallery:SCENARIO")
 REGISTRY.register("teach-a-sign", "scenarios.teach_a_sign:SCENARIO")
 REGISTRY.register("isl-act", "scenarios.isl_act:SCENARIO")
 REGISTRY.register("rps-match", "scenarios.rps_match:SCENARIO")
