@@ -1,0 +1,126 @@
+"""`HriApp`: the Textual console — Home, Configure, Run, Runs, Play and Teach screens.
+
+Screens know scenarios only through the registry and the scenario contract
+(`config_class`, `presets`, `run(config, events)`), so a scenario that lands later shows
+up everywhere without UI code. Runs execute in worker threads; `q` cancels them and waits
+for them to stop before the app exits, so no worker outlives the UI.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterable
+from pathlib import Path
+
+from textual.app import App, SystemCommand
+from textual.binding import Binding
+from textual.screen import Screen
+from textual.worker import WorkerCancelled, WorkerError, WorkerFailed
+
+import scenarios
+from common.errors import UserError
+from common.registry import Registry
+from common.settings import runs_dir as default_runs_dir
+from console.tui.catalog import Entry, describe
+from console.tui.screens.home import HomeScreen
+from scenarios import Events, Scenario
+
+
+class HriApp(App):
+    """The console. `registry` and `runs_dir` are parameters so tests can swap them."""
+
+    CSS_PATH = "app.tcss"
+    TITLE = "hri-console"
+    SUB_TITLE = "sign-language & gesture HRI experiments"
+    BINDINGS = [
+        Binding("q", "quit", "Quit"),
+        Binding("escape", "back", "Back", show=False),
+    ]
+
+    def __init__(self, registry: Registry[Scenario] | None = None,
+                 runs_dir: Path | None = None) -> None:
+        super().__init__()
+        self.registry = registry if registry is not None else scenarios.REGISTRY
+        self.runs_dir = Path(runs_dir) if runs_dir is not None else default_runs_dir()
+        self.entries: dict[str, Entry] = {}
+        self.running: set[Events] = set()  # events of runs whose worker has not ended
+
+    def on_mount(self) -> None:
+        self.push_screen(HomeScreen())
+
+    # -- navigation ----------------------------------------------------------------------
+    def scenario(self, name: str) -> Scenario:
+        """The scenario, or `UserError` with the reason it does not load."""
+        entry = self.entries.get(name)
+        if entry is None or entry.scenario is None:
+            entry = describe(self.registry, name)
+            self.entries[name] = entry
+        if entry.scenario is None:
+            raise UserError(f"scenario {name!r} cannot be loaded: {entry.error}")
+        return entry.scenario
+
+    def open_configure(self, name: str | None) -> None:
+        from console.tui.screens.configure import ConfigureScreen
+
+        if name is None:
+            return
+        try:
+            scenario = self.scenario(name)
+        except UserError as exc:
+            self.notify(str(exc), severity="error", timeout=8)
+            return
+        self.push_screen(ConfigureScreen(scenario))
+
+    def action_open_runs(self) -> None:
+        from console.tui.screens.runs import RunsScreen
+
+        self.push_screen(RunsScreen())
+
+    def action_open_play(self) -> None:
+        from console.tui.screens.play import PlayScreen
+
+        self._push_guarded(PlayScreen)
+
+    def action_open_teach(self) -> None:
+        from console.tui.screens.teach import TeachScreen
+
+        self._push_guarded(TeachScreen)
+
+    def _push_guarded(self, make: type[Screen]) -> None:
+        try:
+            self.push_screen(make())
+        except UserError as exc:
+            self.notify(str(exc), severity="error", timeout=8)
+
+    def action_home(self) -> None:
+        while len(self.screen_stack) > 2 and getattr(self.screen, "can_leave", lambda: True)():
+            self.pop_screen()
+
+    def action_back(self) -> None:
+        if len(self.screen_stack) > 2 and getattr(self.screen, "can_leave", lambda: True)():
+            self.pop_screen()
+
+    def get_system_commands(self, screen: Screen) -> Iterable[SystemCommand]:
+        yield from super().get_system_commands(screen)
+        yield SystemCommand("Home", "The list of scenarios", self.action_home)
+        yield SystemCommand("Runs", "Past run directories: open, compare", self.action_open_runs)
+        yield SystemCommand("Play rock-paper-scissors", "rps-match against the robot hand",
+                            self.action_open_play)
+        yield SystemCommand("Teach a sign", "teach-a-sign: teach, recognise, imitate",
+                            self.action_open_teach)
+        for name in self.registry.names():
+            yield SystemCommand(f"Scenario: {name}", f"Configure and run {name}",
+                                lambda name=name: self.open_configure(name))
+
+    # -- quitting ------------------------------------------------------------------------
+    async def action_quit(self) -> None:
+        """Cancel every run, wait for its worker to stop, then exit."""
+        if self.running:
+            self.notify("stopping the running scenario…", timeout=3)
+            for events in list(self.running):
+                events.cancel()
+        for worker in list(self.workers):
+            # a failed run was already reported; all that matters here is that it stopped
+            with contextlib.suppress(WorkerFailed, WorkerCancelled, WorkerError):
+                await worker.wait()
+        self.exit()

@@ -1,0 +1,124 @@
+"""Configure: a form generated from the scenario's config dataclass; presets; TOML."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal
+from textual.screen import Screen
+from textual.widgets import Button, Footer, Header, Select, Static
+
+from common.errors import UserError
+from console.tui.widgets.config_form import ConfigForm
+from console.tui.widgets.path_prompt import PathPrompt
+from scenarios import Scenario
+from scenarios.config import to_toml
+
+DEFAULTS = "(defaults)"
+
+
+def initial_preset(scenario: Scenario) -> str:
+    """`quick` when there is one: a newcomer's first run should take seconds, not hours."""
+    return "quick" if "quick" in scenario.presets else DEFAULTS
+
+
+class ConfigureScreen(Screen):
+    """Edit one scenario's config, then Run (ctrl+r) it in the Run screen."""
+
+    BINDINGS = [
+        Binding("ctrl+r", "run", "Run"),
+        Binding("ctrl+o", "load", "Load TOML"),
+        Binding("ctrl+s", "save", "Save TOML"),
+        Binding("escape", "app.back", "Back"),
+    ]
+
+    def __init__(self, scenario: Scenario) -> None:
+        super().__init__()
+        self.scenario = scenario
+        self.preset = initial_preset(scenario)
+
+    def compose(self) -> ComposeResult:
+        s = self.scenario
+        yield Header()
+        yield Static(f"{s.name} — {s.title}", classes="heading")
+        with Horizontal(classes="bar"):
+            yield Select([(p, p) for p in [*s.presets, DEFAULTS]], value=self.preset,
+                         allow_blank=False, id="preset", compact=True)
+            yield Button("Run ▶", id="run", variant="success", compact=True)
+            yield Button("Load", id="load", compact=True)
+            yield Button("Save", id="save", compact=True)
+        yield ConfigForm(s.config_class, self._preset_config(self.preset), id="form")
+        yield Footer()
+
+    def on_mount(self) -> None:
+        fields = self.form.query(".field-row > Input, .field-row > Select, .field-row > Switch")
+        if fields:
+            fields.first().focus()
+
+    def _preset_config(self, preset: str):
+        return self.scenario.make_config(preset=None if preset == DEFAULTS else preset)
+
+    @property
+    def form(self) -> ConfigForm:
+        return self.query_one(ConfigForm)
+
+    def on_select_changed(self, event: Select.Changed) -> None:
+        if event.select.id == "preset" and event.value != self.preset:
+            self.preset = str(event.value)
+            self.form.fill(self._preset_config(self.preset))
+            self.notify(f"preset {self.preset}", timeout=2)
+
+    def on_button_pressed(self, event: Button.Pressed) -> None:
+        actions = {"run": self.action_run, "load": self.action_load, "save": self.action_save}
+        actions[event.button.id]()
+
+    def action_run(self) -> None:
+        from console.tui.screens.run import RunScreen
+
+        try:
+            config = self.form.config()
+        except UserError as exc:
+            self.notify(str(exc), title="not started", severity="error", timeout=8)
+            return
+        self.app.push_screen(RunScreen(self.scenario, config))
+
+    def _default_path(self) -> str:
+        return str(Path("configs") / f"{self.scenario.name}.toml")
+
+    def action_load(self) -> None:
+        self.app.push_screen(PathPrompt("Load config from TOML file:", self._default_path()),
+                             self._load)
+
+    def _load(self, path: str | None) -> None:
+        if not path:
+            return
+        try:
+            config = self.scenario.make_config(config_file=path)
+        except (UserError, OSError) as exc:
+            self.notify(str(exc), title="not loaded", severity="error", timeout=8)
+            return
+        self.form.fill(config)
+        self.notify(f"loaded {path}", timeout=3)
+
+    def action_save(self) -> None:
+        try:
+            self.form.config()
+        except UserError as exc:
+            self.notify(str(exc), title="not saved", severity="error", timeout=8)
+            return
+        self.app.push_screen(PathPrompt("Save config as TOML file:", self._default_path()),
+                             self._save)
+
+    def _save(self, path: str | None) -> None:
+        if not path:
+            return
+        try:
+            target = Path(path).expanduser()
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_text(to_toml(self.form.config()))
+        except (UserError, OSError) as exc:
+            self.notify(str(exc), title="not saved", severity="error", timeout=8)
+            return
+        self.notify(f"saved {target}", timeout=3)

@@ -1,0 +1,95 @@
+"""Classifier scores and game outcomes in the RPS paper's Tables 1–3 layouts.
+
+Tables 1–2: one row per method with its accuracy (%) and training / testing time.
+Table 3: win / draw / lose percentages per epoch and method, with one group of three
+columns per reward ratio ("3:2:1", "3:1:0", "3:0:0") when the rows carry one.
+"""
+
+from __future__ import annotations
+
+from console.tui.views.base import TableView, column_names, find_key
+from console.tui.views.cells import as_percent, fmt, is_number, percent
+
+GROUP_KEYS = ("ratio", "reward", "rewards", "reward_ratio", "scheme", "incentive")
+
+
+def _accuracy_key(keys: list[str]) -> str | None:
+    return next((k for k in keys if "acc" in k.lower()), None)
+
+
+def _time_key(keys: list[str], word: str) -> str | None:
+    return next((k for k in keys if word in k.lower() and k != _accuracy_key(keys)), None)
+
+
+def is_accuracy_time(name: str, rows: list[dict]) -> bool:
+    keys = column_names(rows)
+    return (_accuracy_key(keys) is not None and _time_key(keys, "train") is not None
+            and _time_key(keys, "test") is not None)
+
+
+def accuracy_time_view(name: str, rows: list[dict]) -> TableView:
+    keys = column_names(rows)
+    acc, train, test = _accuracy_key(keys), _time_key(keys, "train"), _time_key(keys, "test")
+    label = next((k for k in keys if not is_number(rows[0].get(k))), None)
+    extra = [k for k in keys if k not in (label, acc, train, test)]
+    scale = as_percent(r.get(acc) for r in rows)
+    out = []
+    for row in rows:
+        line = [fmt(row.get(label)) if label else ""]
+        line.append(f"{percent(row.get(acc), scale)}%" if is_number(row.get(acc)) else "")
+        line += [_seconds(row.get(train)), _seconds(row.get(test))]
+        line += [fmt(row.get(k)) for k in extra]
+        out.append(line)
+    return TableView(
+        kind="accuracy-time", title=name,
+        columns=[(label or "").capitalize() or "Method", "Accuracy (%)", "Training", "Testing",
+                 *extra],
+        rows=out, caption="computational time in seconds",
+    )
+
+
+def _seconds(value: object) -> str:
+    return f"{float(value):.2f} s" if is_number(value) else fmt(value)
+
+
+def _outcome_keys(keys: list[str]) -> tuple[str, str, str] | None:
+    win, draw = find_key(keys, "win", "wins"), find_key(keys, "draw", "draws")
+    lose = find_key(keys, "lose", "loss", "losses", "lost")
+    return (win, draw, lose) if win and draw and lose else None
+
+
+def is_win_draw_lose(name: str, rows: list[dict]) -> bool:
+    return _outcome_keys(column_names(rows)) is not None
+
+
+def win_draw_lose_view(name: str, rows: list[dict]) -> TableView:
+    keys = column_names(rows)
+    outcomes = _outcome_keys(keys)
+    group = find_key(keys, *GROUP_KEYS)
+    index = [k for k in keys if k not in (*outcomes, group)]
+    scale = as_percent(r.get(k) for r in rows for k in outcomes)
+    groups = list(dict.fromkeys(str(r.get(group)) for r in rows)) if group else [""]
+    lines: dict[tuple, dict[str, list[str]]] = {}
+    for row in rows:
+        ident = tuple(fmt(row.get(k)) for k in index)
+        cell = [percent(row.get(k), scale) for k in outcomes]
+        lines.setdefault(ident, {})[str(row.get(group)) if group else ""] = cell
+    out = []
+    previous: tuple = ()
+    for ident, by_group in lines.items():
+        # blank a leading value repeated from the row above, as the paper's Table 3 does
+        shown = [v if i > 0 or not previous or previous[0] != v else ""
+                 for i, v in enumerate(ident)]
+        previous = ident
+        line = list(shown)
+        for g in groups:
+            line += by_group.get(g, ["", "", ""])
+        out.append(line)
+    columns = [k.capitalize() for k in index]
+    for g in groups:
+        # "3:2:1 Win", "Draw", "Lose": the group label once, so the table fits 80 columns
+        columns += [f"{g} Win".strip(), "Draw", "Lose"]
+    unit = "%" if scale or all(float(r.get(k) or 0) > 1 for r in rows for k in outcomes) else ""
+    return TableView(kind="win-draw-lose", title=name, columns=columns, rows=out,
+                     caption=f"outcomes{' in %' if unit else ''}"
+                             + (f", one group per {group}" if group else ""))

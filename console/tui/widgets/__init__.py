@@ -1,0 +1,1 @@
+"""Widgets of the console: frames, plots, tables and the generated config form."""
