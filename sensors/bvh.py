@@ -85,12 +85,27 @@ class BvhMotion:
             return None
         return self.values[:, self._starts[joint] + channels.index(channel)]
 
-    def local_transforms(self) -> tuple[np.ndarray, list[Rotation]]:
-        """Per-joint translations `(frames, joints, 3)` and local rotations (one per joint)."""
+    def ancestors(self, names: list[str] | tuple[str, ...]) -> set[int]:
+        """Indices of the named joints and of every joint above them."""
+        out: set[int] = set()
+        for name in names:
+            j = self.index(name)
+            while j >= 0 and j not in out:
+                out.add(j)
+                j = self.joints[j].parent
+        return out
+
+    def local_transforms(self, only: set[int] | None = None
+                         ) -> tuple[np.ndarray, list[Rotation | None]]:
+        """Per-joint translations `(frames, joints, 3)` and local rotations (one per joint);
+        with `only`, joints outside that set are skipped (their rotation is None)."""
         n = self.n_frames
-        translations = np.empty((n, len(self.joints), 3))
-        rotations = []
+        translations = np.zeros((n, len(self.joints), 3))
+        rotations: list[Rotation | None] = []
         for j, joint in enumerate(self.joints):
+            if only is not None and j not in only:
+                rotations.append(None)
+                continue
             for axis, name in enumerate(POSITION_CHANNELS):
                 column = self.channel_values(j, name)
                 translations[:, j, axis] = joint.offset[axis] if column is None else column
@@ -118,14 +133,21 @@ class BvhPose:
         return Rotation.from_quat(self.quaternions[:, self.names.index(name)])
 
 
-def forward_kinematics(motion: BvhMotion) -> BvhPose:
-    """World pose of every joint in every frame (parents precede children in a BVH)."""
-    translations, local = motion.local_transforms()
+def forward_kinematics(motion: BvhMotion, joints: tuple[str, ...] | None = None) -> BvhPose:
+    """World pose of every joint in every frame (parents precede children in a BVH).
+
+    With `joints`, only those and their ancestors are computed (the others are left at
+    zero position and identity rotation), which is much faster for long sessions.
+    """
+    only = None if joints is None else motion.ancestors(joints)
+    translations, local = motion.local_transforms(only)
     n, count = motion.n_frames, len(motion.joints)
-    positions = np.empty((n, count, 3))
+    positions = np.zeros((n, count, 3))
     world: list[Rotation] = []
     for j, joint in enumerate(motion.joints):
-        if joint.parent < 0:
+        if local[j] is None:
+            world.append(Rotation.identity(n))
+        elif joint.parent < 0:
             positions[:, j] = translations[:, j]
             world.append(local[j])
         else:

@@ -1,0 +1,108 @@
+"""The 12 channels the paper reads from a glove, per frame, from any glove recording.
+
+Stokoe's parameters as numbers: hand location (height-normalised vector from the right
+shoulder to the hand, body frame: 3 channels), palm orientation (a unit quaternion made
+continuous in sign, because q and −q are the same rotation and a sign flip would look like
+a jump: 4 channels) and handshape (normalised flexions of thumb, index, middle, ring,
+little: 5 channels). `track_from_bvh` reads a Perception Neuron BVH; `track_from_auslan`
+reads the real Auslan gloves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from common.errors import UserError
+from sensors.auslan import AuslanRecording
+from sensors.bvh import BvhMotion, forward_kinematics
+from sensors.neuron import (
+    FINGERS,
+    FULL_FLEXION_DEG,
+    finger_joints,
+    hand_rotation_to_body,
+    rest_height,
+    to_body,
+)
+
+CHANNELS = ("x", "y", "z", "qx", "qy", "qz", "qw",
+            "thumb", "index", "middle", "ring", "little")
+REQUIRED_JOINTS = ("RightArm", "RightHand")
+
+
+@dataclass(frozen=True)
+class HandTrack:
+    """`series` is frames × 12 (CHANNELS); `fps` its frame rate; `handedness` 'right'/'left'."""
+
+    series: np.ndarray
+    fps: float
+    handedness: str = "right"
+
+    @property
+    def location(self) -> np.ndarray:
+        return self.series[:, 0:3]
+
+    @property
+    def quaternion(self) -> np.ndarray:
+        return self.series[:, 3:7]
+
+    @property
+    def flexion(self) -> np.ndarray:
+        return self.series[:, 7:12]
+
+    def __len__(self) -> int:
+        return len(self.series)
+
+    def cut(self, start: int, end: int) -> HandTrack:
+        return HandTrack(self.series[start:end], self.fps, self.handedness)
+
+
+def continuous_quaternions(q: np.ndarray) -> np.ndarray:
+    """Flip signs so consecutive quaternions agree (dot ≥ 0) and the first has w ≥ 0."""
+    q = np.array(q, dtype=float)
+    if len(q) == 0:
+        return q
+    if q[0, 3] < 0:
+        q[0] = -q[0]
+    dots = np.einsum("ij,ij->i", q[1:], q[:-1])
+    flips = np.cumprod(np.where(dots < 0, -1.0, 1.0))
+    q[1:] *= flips[:, None]
+    return q
+
+
+def track_from_bvh(motion: BvhMotion) -> HandTrack:
+    """The right hand's 12 channels from a Perception Neuron BVH (names as Axis Neuron's)."""
+    names = set(motion.names)
+    missing = [j for j in REQUIRED_JOINTS if j not in names]
+    if missing:
+        raise UserError(f"{motion.source}: not a Perception Neuron skeleton "
+                        f"(no joint {missing[0]!r})")
+    pose = forward_kinematics(motion, REQUIRED_JOINTS)
+    height = rest_height(motion.joints)
+    location = to_body(pose.position("RightHand") - pose.position("RightArm")) / height
+    quaternion = continuous_quaternions(
+        hand_rotation_to_body(pose.rotation("RightHand")).as_quat())
+    fingers = {f: [j for j in finger_joints("Right", f) if j in names] for f in FINGERS}
+    _, local = motion.local_transforms({motion.index(j) for js in fingers.values() for j in js})
+    flexion = np.zeros((motion.n_frames, len(FINGERS)))
+    for f, finger in enumerate(FINGERS):
+        joints = fingers[finger]
+        if not joints:
+            continue
+        bent = sum(local[motion.index(j)].magnitude() for j in joints)
+        full = np.deg2rad(sum(FULL_FLEXION_DEG[finger][: len(joints)]))
+        flexion[:, f] = np.clip(bent / full, 0, 1)
+    return HandTrack(np.concatenate([location, quaternion, flexion], axis=1),
+                     1.0 / motion.frame_time)
+
+
+def track_from_auslan(rec: AuslanRecording, hand: str = "right") -> HandTrack:
+    """Auslan glove → the same channels: tracker position (metres, not height-normalised:
+    one signer), roll/pitch/yaw as a quaternion, the five bends as flexions."""
+    side = rec.right if hand == "right" else rec.left
+    quaternion = continuous_quaternions(Rotation.from_euler(
+        "ZYX", side.yaw_pitch_roll, degrees=False).as_quat())
+    return HandTrack(np.concatenate([side.position, quaternion, side.bends], axis=1),
+                     rec.fps, hand)
