@@ -12,6 +12,12 @@ from scenarios.events import Figure
 class ResultsTabs(TabbedContent):
     """Tabs keyed by table / figure name; later calls with a name update its tab."""
 
+    DEFAULT_CSS = """
+    ResultsTabs { height: 1fr; }
+    ResultsTabs > ContentSwitcher { height: 1fr; }
+    ResultsTabs TabPane { height: 1fr; padding: 0; }
+    """
+
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
         self._tables: dict[str, TablePane] = {}

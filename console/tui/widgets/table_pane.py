@@ -26,7 +26,7 @@ class TablePane(Vertical):
         self.rows = rows
 
     def on_mount(self) -> None:
-        self.show(self.table_name, self.rows)
+        self._draw()
 
     def compose(self) -> ComposeResult:
         yield Static("", classes="caption")
@@ -34,9 +34,11 @@ class TablePane(Vertical):
 
     def show(self, name: str, rows: list[dict]) -> None:
         self.table_name, self.rows = name, rows
-        if not self.is_mounted:
-            return  # drawn by on_mount
-        view = choose_view(name, rows)
+        if self.is_mounted:
+            self._draw()  # else on_mount draws it
+
+    def _draw(self) -> None:
+        view = choose_view(self.table_name, self.rows)
         table = self.query_one(DataTable)
         same_shape = (self.view is not None and self.view.columns == view.columns
                       and len(self.view.rows) == len(view.rows))
@@ -50,4 +52,5 @@ class TablePane(Vertical):
             table.add_columns(*view.columns)
             table.add_rows(view.rows)
         self.view = view
-        self.query_one(".caption", Static).update(Text(f"{view.kind}: {view.caption}"))
+        caption = f"{view.kind}: {view.caption}" if view.caption else view.kind
+        self.query_one(".caption", Static).update(Text(caption, style="dim"))
