@@ -91,7 +91,11 @@ class MujocoEngine(EngineBase):
             self._renderers[key] = mujoco.Renderer(self.model, height=key[1], width=key[0])
         renderer = self._renderers[key]
         direction = -np.asarray(scene.light_direction, dtype=float)
-        self.model.light_dir[0] = direction / np.linalg.norm(direction)
+        direction = direction / np.linalg.norm(direction)
+        # the light hangs on the world body: set its world direction too, since
+        # `light_xdir` is only recomputed at the next physics step
+        self.model.light_dir[0] = direction
+        self.data.light_xdir[0] = direction
         self.model.light_diffuse[0] = [scene.light_intensity] * 3
         # a floor of ambient light keeps every robot pixel off pure black (see below)
         self.model.light_ambient[0] = [max(scene.ambient, 0.05)] * 3

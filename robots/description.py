@@ -73,7 +73,7 @@ class Joint:
     lower: float
     upper: float
     rpy: Vec3 = (0.0, 0.0, 0.0)
-    effort: float = 20.0
+    effort: float = 60.0
     velocity: float = 6.0
 
 

@@ -92,7 +92,7 @@ def build() -> Robot:
             "side": Camera((0.0, 0.0, 0.22), 1.0, 270.0, -8.0),
             "three_quarter": Camera((0.0, 0.0, 0.22), 1.0, 215.0, -15.0),
         },
-        servo=Servo(kp=60.0, damping=2.0, armature=0.01),
+        servo=Servo(kp=150.0, damping=2.0, armature=0.01),
         servo_overrides={"RARM_JOINT5": Servo(2.0, 0.05, 0.001),
                          "LARM_JOINT5": Servo(2.0, 0.05, 0.001)},
     )

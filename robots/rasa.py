@@ -95,14 +95,14 @@ def build() -> Robot:
         joints=b.joints,
         cameras={
             "front": Camera((0.0, 0.0, 0.8), 1.55, 180.0, -8.0),
-            "right_hand": Camera((0.28, -0.1, 0.88), 0.42, 200.0, -10.0),
+            "right_hand": Camera((0.13, -0.21, 0.95), 0.38, 185.0, -8.0),
             "side": Camera((0.0, 0.0, 0.8), 1.55, 270.0, -8.0),
         },
-        servo=Servo(kp=150.0, damping=6.0, armature=0.02),
-        servo_overrides={"r_thumb": Servo(2.0, 0.05, 0.001), "r_index": Servo(2.0, 0.05, 0.001),
-                         "r_middle": Servo(2.0, 0.05, 0.001), "r_ring": Servo(2.0, 0.05, 0.001),
-                         "r_little": Servo(2.0, 0.05, 0.001),
-                         "r_wrist": Servo(8.0, 0.3, 0.005), "l_wrist": Servo(8.0, 0.3, 0.005)},
+        servo=Servo(kp=400.0, damping=5.0, armature=0.02),
+        servo_overrides={"r_thumb": Servo(4.0, 0.05, 0.001), "r_index": Servo(4.0, 0.05, 0.001),
+                         "r_middle": Servo(4.0, 0.05, 0.001), "r_ring": Servo(4.0, 0.05, 0.001),
+                         "r_little": Servo(4.0, 0.05, 0.001),
+                         "r_wrist": Servo(20.0, 0.3, 0.005), "l_wrist": Servo(20.0, 0.3, 0.005)},
     )
     robot.poses = _poses(robot)
     return robot
@@ -115,9 +115,8 @@ def _poses(robot: Robot) -> dict[str, np.ndarray]:
     neutral = robot.vector({"r_elbow": 0.3, "l_elbow": 0.3, "r_shoulder_roll": 0.1,
                             "l_shoulder_roll": 0.1}, zero)
     # right hand raised in front of the chest, palm facing forward: the signing space
-    present = robot.vector({"r_shoulder_pitch": 0.6, "r_shoulder_roll": 0.2,
-                            "r_shoulder_yaw": 0.2, "r_elbow": 1.9, "r_wrist_yaw": 1.2},
-                           neutral)
+    present = robot.vector({"r_shoulder_pitch": 0.8, "r_shoulder_roll": 0.25,
+                            "r_elbow": 2.3, "r_wrist_yaw": 1.57}, neutral)
     fist = robot.vector({**{n: robot.upper[robot.joint_names.index(n)] * 0.9 for n in fingers},
                          "r_thumb_opposition": 1.2, "r_thumb_mcp": 0.8, "r_thumb_ip": 0.8},
                         present)

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import PchipInterpolator
 
 from common.errors import UserError
 from robots.description import Robot
@@ -46,13 +46,14 @@ class Trajectory:
         return float(self.times[-1] - self.times[0])
 
     def sample(self, t: np.ndarray | float, smooth: bool = True) -> np.ndarray:
-        """Positions at time(s) `t`, held constant outside the time range. `smooth` uses a
-        clamped cubic spline (zero velocity at the ends), else linear interpolation."""
+        """Positions at time(s) `t`, held constant outside the time range. `smooth` uses
+        monotone cubic (PCHIP) interpolation: smooth, and unlike a spline it never
+        overshoots a keyframe, so a motion between poses stays within the joint limits."""
         t = np.clip(np.asarray(t, dtype=float), self.times[0], self.times[-1])
         if len(self.times) == 1:
             return np.broadcast_to(self.positions[0], (*t.shape, self.positions.shape[1])).copy()
         if smooth and len(self.times) >= 3:
-            return CubicSpline(self.times, self.positions, bc_type="clamped", axis=0)(t)
+            return PchipInterpolator(self.times, self.positions, axis=0)(t)
         return np.stack([np.interp(t, self.times, col) for col in self.positions.T], axis=-1)
 
     def resampled(self, rate: float) -> Trajectory:

@@ -38,12 +38,12 @@ def build() -> Robot:
     couplings: dict[str, tuple[str, float]] = {}
     flex = (0.0, -1.0, 0.0)  # positive curls the fingertips toward +x (the palm side)
     for name, y, lengths in FINGERS:
-        joints = b.finger("palm", name, (0.0, y, 0.21), lengths, 0.009, FINGER, flex,
+        joints = b.finger("palm", name, (0.0, y, 0.21), lengths, 0.011, FINGER, flex,
                           ("mcp", "pip", "dip"), (1.6, 1.8, 1.3), direction="+z")
         couplings[joints[1]] = (joints[0], PIP_RATIO)
         couplings[joints[2]] = (joints[0], DIP_RATIO)
     # thumb: base on the side of the palm, pointing out sideways and up
-    thumb = b.finger("palm", "thumb", (0.0, 0.045, 0.13), (0.036, 0.028), 0.01, THUMB,
+    thumb = b.finger("palm", "thumb", (0.0, 0.045, 0.13), (0.036, 0.028), 0.012, THUMB,
                      (1.0, 0.0, 0.0), ("cmc", "ip"), (1.5, 1.3), rpy=(-0.7, 0.0, 0.0),
                      direction="+z")
     couplings[thumb[1]] = (thumb[0], 0.8)
@@ -53,11 +53,11 @@ def build() -> Robot:
         links=b.links,
         joints=b.joints,
         cameras={
-            "front": Camera((0.0, 0.0, 0.17), 0.55, 205.0, -12.0),
+            "front": Camera((0.0, 0.0, 0.18), 0.45, 205.0, -12.0),
             "hand": Camera((0.0, 0.0, 0.22), 0.32, 195.0, -10.0),
             "side": Camera((0.0, 0.0, 0.17), 0.55, 270.0, -5.0),
         },
-        servo=Servo(kp=3.0, damping=0.08, armature=0.002),
+        servo=Servo(kp=6.0, damping=0.08, armature=0.002),
         couplings=couplings,
     )
     names = robot.joint_names
