@@ -1,0 +1,100 @@
+"""A 1-D convolutional network on raw 8-channel sEMG windows (the paper's DCNN).
+
+Input rows are `[8, W]` windows (or the same flattened channel-major, `8·W` columns),
+raw Myo int8 values. Three convolution blocks and a global average pool: a rectified
+convolution followed by averaging is a learnt band-limited energy per channel, which is
+what separates grip from extension. Training is deterministic for a `seed` at one thread
+(`torch.random.fork_rng` keeps the caller's global RNG untouched). `partial_fit`
+continues from the current weights, which the updating module uses to fine-tune.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from sklearn.base import BaseEstimator, ClassifierMixin
+from sklearn.utils.validation import check_is_fitted
+from torch import nn
+
+from common.errors import UserError
+
+
+def _network(channels: int, width: int, classes: int) -> nn.Module:
+    return nn.Sequential(
+        nn.Conv1d(channels, width, 7, padding=3), nn.ReLU(), nn.MaxPool1d(2),
+        nn.Conv1d(width, 2 * width, 5, padding=2), nn.ReLU(), nn.MaxPool1d(2),
+        nn.Conv1d(2 * width, 2 * width, 3, padding=1), nn.ReLU(),
+        nn.AdaptiveAvgPool1d(1), nn.Flatten(), nn.Linear(2 * width, classes),
+    )
+
+
+class EmgCNN(ClassifierMixin, BaseEstimator):
+    """DCNN on sEMG windows; `scale` maps int8 counts to about unit range."""
+
+    def __init__(self, n_channels: int = 8, width: int = 16, epochs: int = 12,
+                 batch_size: int = 64, lr: float = 3e-3, scale: float = 1 / 32,
+                 seed: int = 0) -> None:
+        self.n_channels = n_channels
+        self.width = width
+        self.epochs = epochs
+        self.batch_size = batch_size
+        self.lr = lr
+        self.scale = scale
+        self.seed = seed
+
+    def _windows(self, X: np.ndarray) -> torch.Tensor:
+        X = np.asarray(X, dtype=np.float32)
+        if X.ndim == 2:
+            if X.shape[1] % self.n_channels:
+                raise UserError(f"sEMG rows must have a multiple of {self.n_channels} "
+                                f"columns, got {X.shape[1]}")
+            X = X.reshape(len(X), self.n_channels, -1)
+        if X.ndim != 3 or X.shape[1] != self.n_channels:
+            raise UserError(f"sEMG windows must be [n, {self.n_channels}, samples], "
+                            f"got {X.shape}")
+        if not np.all(np.isfinite(X)):
+            raise UserError("sEMG windows contain NaN or infinite values")
+        return torch.from_numpy(X * self.scale)
+
+    def fit(self, X: np.ndarray, y: np.ndarray) -> EmgCNN:
+        self.classes_, _ = np.unique(np.asarray(y), return_inverse=True)
+        with torch.random.fork_rng():
+            torch.manual_seed(self.seed)
+            self.module_ = _network(self.n_channels, self.width, len(self.classes_))
+        self.n_features_in_ = int(np.prod(np.asarray(X).shape[1:]))
+        return self._train(X, y, self.epochs, self.seed)
+
+    def partial_fit(self, X: np.ndarray, y: np.ndarray, epochs: int | None = None) -> EmgCNN:
+        """Fine-tune the fitted network on `X, y` (classes must be known ones)."""
+        check_is_fitted(self)
+        unknown = set(np.unique(y)) - set(self.classes_)
+        if unknown:
+            raise UserError(f"cannot fine-tune on unseen classes {sorted(unknown)}")
+        return self._train(X, y, epochs or self.epochs, self.seed + 1)
+
+    def _train(self, X: np.ndarray, y: np.ndarray, epochs: int, seed: int) -> EmgCNN:
+        torch.set_num_threads(1)
+        xs = self._windows(X)
+        ys = torch.from_numpy(np.searchsorted(self.classes_, np.asarray(y)).astype(np.int64))
+        gen = torch.Generator().manual_seed(seed)
+        opt = torch.optim.Adam(self.module_.parameters(), lr=self.lr)
+        loss_fn = nn.CrossEntropyLoss()
+        self.module_.train()
+        for _ in range(epochs):
+            order = torch.randperm(len(xs), generator=gen)
+            for start in range(0, len(xs), self.batch_size):
+                idx = order[start:start + self.batch_size]
+                opt.zero_grad()
+                loss_fn(self.module_(xs[idx]), ys[idx]).backward()
+                opt.step()
+        self.module_.eval()
+        return self
+
+    def predict_proba(self, X: np.ndarray) -> np.ndarray:
+        check_is_fitted(self)
+        torch.set_num_threads(1)
+        with torch.no_grad():
+            return torch.softmax(self.module_(self._windows(X)), dim=1).numpy()
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
