@@ -38,15 +38,20 @@ class HriApp(App):
     ]
 
     def __init__(self, registry: Registry[Scenario] | None = None,
-                 runs_dir: Path | None = None) -> None:
+                 runs_dir: Path | None = None, scenario: str | None = None) -> None:
         super().__init__()
         self.registry = registry if registry is not None else scenarios.REGISTRY
+        if scenario is not None:
+            self.registry.target(scenario)  # an unknown name is a UserError before start
+        self.start_scenario = scenario
         self.runs_dir = Path(runs_dir) if runs_dir is not None else default_runs_dir()
         self.entries: dict[str, Entry] = {}
         self.running: set[Events] = set()  # events of runs whose worker has not ended
 
     def on_mount(self) -> None:
         self.push_screen(HomeScreen())
+        if self.start_scenario is not None:
+            self.call_after_refresh(self.open_configure, self.start_scenario)
 
     # -- navigation ----------------------------------------------------------------------
     def scenario(self, name: str) -> Scenario:

@@ -1,0 +1,100 @@
+"""A tiny scenario that reports every kind of event, for the console's tests.
+
+It stands in for the real scenarios (which train for seconds to minutes) so the TUI tests
+exercise every view — n-way, confusion, accuracy/time, win/draw/lose, live Q-table,
+frames, plots — in well under a second.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from common.errors import UserError
+from common.registry import Registry
+from scenarios import Events, Figure, Result, Scenario
+
+ACTIONS = ("rock", "paper", "scissors")
+
+
+@dataclass(frozen=True)
+class DemoConfig:
+    episodes: int = 6
+    gamma: float = 0.1
+    engine: str = field(default="mujoco", metadata={"choices": ("mujoco", "pybullet")})
+    render: bool = True
+    label: str = "demo"
+    step_delay: float = 0.0
+    note: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.episodes < 1:
+            raise UserError(f"field 'episodes': must be at least 1, got {self.episodes}")
+
+
+def _frame(t: int) -> np.ndarray:
+    rgb = np.zeros((48, 64, 3), dtype=np.uint8)
+    rgb[..., 0] = np.linspace(0, 255, 64, dtype=np.uint8)[None, :]
+    rgb[..., 2] = 255 - rgb[..., 0]
+    rgb[10 + t % 20:20 + t % 20, 20:40] = (255, 255, 255)
+    return rgb
+
+
+def run(config: DemoConfig, events: Events) -> Result:
+    rng = np.random.default_rng(0)
+    q = np.zeros((3, 3))
+    curve_x, curve_y = [], []
+    for episode in range(config.episodes):
+        events.check_cancelled()
+        q += rng.random((3, 3)) * config.gamma
+        events.table("q_table", [{"state": s, **{a: float(q[i, j]) for j, a in
+                                                 enumerate(ACTIONS)}}
+                                 for i, s in enumerate(ACTIONS)])
+        curve_x.append(episode)
+        curve_y.append(float(q.max()))
+        events.figure("q_values", Figure.lines("Q-value evolution", {"max Q": (curve_x,
+                                                                                curve_y)},
+                                               "episode", "Q"))
+        if config.render:
+            events.frame("front", _frame(episode))
+        events.progress(episode + 1, config.episodes, f"episode {episode + 1}")
+        events.log(f"episode {episode + 1}: max Q {q.max():.3f}")
+        if config.label == "crash":
+            raise RuntimeError("demo crash (as a bug in a scenario would)")
+        if config.step_delay:
+            time.sleep(config.step_delay)
+    tables = {
+        "n_way": [{"split": s, "n_way": n, "accuracy": float(a)}
+                  for s in ("test", "train") for n in (4, 8)
+                  for a in rng.uniform(0.5, 0.9, 3)],
+        "confusion": [{"true": t, **{p: int(t == p) * 5 + 1 for p in ACTIONS}}
+                      for t in ACTIONS],
+        "classifiers": [{"method": "k-NN", "accuracy": 1.0, "train_s": 1.44, "test_s": 0.05},
+                        {"method": "DCNN", "accuracy": 0.9222, "train_s": 121.5,
+                         "test_s": 0.47}],
+        "outcomes": [{"epoch": e, "method": m, "ratio": r, "win": 0.4, "draw": 0.3,
+                      "lose": 0.3} for e in (1000, 2000) for m in ("QL", "Sarsa")
+                     for r in ("3:2:1", "3:0:0")],
+        "q_table": [{"state": s, **{a: float(q[i, j]) for j, a in enumerate(ACTIONS)}}
+                    for i, s in enumerate(ACTIONS)],
+    }
+    return Result(scenario="demo", config=config, metrics={"accuracy": 0.75}, tables=tables,
+                  frames={"front": _frame(0)} if config.render else {})
+
+
+SCENARIO = Scenario(
+    name="demo", title="Demo scenario for the console tests", paper="none (test fixture)",
+    summary="reports a live Q-table, a frame, a plot and one table of every kind",
+    config_class=DemoConfig, run=run,
+    presets={"quick": {"episodes": 4}, "paper": {"episodes": 50}}, key_metric="accuracy",
+)
+
+
+def registry() -> Registry[Scenario]:
+    """A registry holding only the demo (and one scenario that fails to import)."""
+    reg: Registry[Scenario] = Registry("scenario")
+    reg.register("demo", "demo_scenario:SCENARIO")
+    reg.register("broken", "no_such_module_for_tests:SCENARIO")
+    return reg
