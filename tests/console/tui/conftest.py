@@ -9,9 +9,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))  # the registry imports "demo_scenario:..."
 
-import demo_scenario  # noqa: E402
+import demo_scenario
 
-from console.tui.app import HriApp  # noqa: E402
+from console.tui.app import HriApp
 
 
 @pytest.fixture

@@ -43,7 +43,7 @@ async def test_bad_value_shows_inline_message_and_does_not_start(app, runs_dir):
         await pilot.pause()
         assert isinstance(app.screen, ConfigureScreen)
         assert not runs_dir.exists()
-        assert any("not started" == n.title for n in app._notifications)
+        assert any(n.title == "not started" for n in app._notifications)
 
 
 async def test_check_in_post_init_is_shown_at_its_field(app):
