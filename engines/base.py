@@ -8,6 +8,7 @@ illumination without touching an engine's internals.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
@@ -75,18 +76,34 @@ class EngineBase:
             raise RuntimeError(f"{self.name}: load a robot first")
         return self.robot
 
+    def _prepare(self, robot: Robot) -> None:
+        """Cache what every control cycle needs, so the layer costs little per step."""
+        self.robot = robot
+        self._n = len(robot.joint_names)
+        self._lo, self._hi = robot.lower, robot.upper
+        self._expansion = robot.expansion if robot.couplings else None
+        self._all_lo = np.array([j.lower for j in robot.joints])
+        self._all_hi = np.array([j.upper for j in robot.joints])
+        self._commanded = np.array(
+            [robot.all_joint_names.index(n) for n in robot.joint_names])
+
     def _checked_targets(self, q: np.ndarray) -> np.ndarray:
-        """Commanded joints → every physical joint, clamped to the robot's limits."""
-        robot = self._robot()
+        """Commanded joints → every physical joint, clamped to the robot's limits.
+
+        Runs every physics step, so it is kept to a few numpy calls: clamping maps ±inf
+        onto the limits, and NaN (which survives clamping) shows up in the sum.
+        """
+        self._robot()
         q = np.asarray(q, dtype=float)
-        if q.shape != (len(robot.joint_names),):
-            raise ValueError(
-                f"{self.name}: expected {len(robot.joint_names)} joint targets for "
-                f"{robot.name}, got shape {q.shape}"
-            )
-        if not np.all(np.isfinite(q)):
-            raise ValueError(f"{self.name}: joint targets contain NaN or infinity")
-        return robot.expand(robot.clamp(q))
+        if q.shape != (self._n,):
+            raise ValueError(f"{self.name}: expected {self._n} joint targets for "
+                             f"{self.robot.name}, got shape {q.shape}")
+        q = np.minimum(np.maximum(q, self._lo), self._hi)
+        if math.isnan(q.sum()):
+            raise ValueError(f"{self.name}: joint targets contain NaN")
+        if self._expansion is None:
+            return q
+        return np.minimum(np.maximum(self._expansion @ q, self._all_lo), self._all_hi)
 
     def __enter__(self):
         return self

@@ -55,31 +55,28 @@ class MujocoEngine(EngineBase):
         spec.visual.quality.shadowsize = 0
         self.model = spec.compile()
         self.data = mujoco.MjData(self.model)
-        self.robot = robot
+        self._prepare(robot)
         self._qadr = np.array([self.model.joint(n).qposadr[0] for n in robot.all_joint_names])
-        self._commanded = np.array(
-            [robot.all_joint_names.index(n) for n in robot.joint_names])
-        self._lo = np.array([j.lower for j in robot.joints])
-        self._hi = np.array([j.upper for j in robot.joints])
+        self._commanded_qadr = self._qadr[self._commanded]
         self.reset()
 
     def reset(self, q: np.ndarray | None = None) -> None:
         robot = self._robot()
         q = robot.pose("neutral") if q is None else q
-        full = np.clip(self._checked_targets(q), self._lo, self._hi)
+        full = self._checked_targets(q)
         mujoco.mj_resetData(self.model, self.data)
         self.data.qpos[self._qadr] = full
         self.data.ctrl[:] = full
         mujoco.mj_forward(self.model, self.data)
 
     def set_targets(self, q: np.ndarray) -> None:
-        self.data.ctrl[:] = np.clip(self._checked_targets(q), self._lo, self._hi)
+        self.data.ctrl[:] = self._checked_targets(q)
 
     def step(self, n: int = 1) -> None:
         mujoco.mj_step(self.model, self.data, nstep=int(n))
 
     def joint_positions(self) -> np.ndarray:
-        return self.data.qpos[self._qadr[self._commanded]].copy()
+        return self.data.qpos[self._commanded_qadr]
 
     def render(self, camera: Camera, width: int, height: int,
                scene: Scene | None = None) -> np.ndarray:

@@ -20,6 +20,7 @@ from robots.description import Camera, Robot
 # gain damps implicitly instead, as MuJoCo's implicitfast integrator does.
 POSITION_GAIN = 0.35
 VELOCITY_GAIN = 1.0
+SOLVER_ITERATIONS = 20
 
 
 class PybulletEngine(EngineBase):
@@ -34,6 +35,8 @@ class PybulletEngine(EngineBase):
         client = BulletClient(connection_mode=pybullet.DIRECT)
         client.setGravity(0.0, 0.0, -9.81)
         client.setTimeStep(TIMESTEP)
+        # 20 solver iterations (default 50) track as well here, at 2-3x the speed
+        client.setPhysicsEngineParameter(numSolverIterations=SOLVER_ITERATIONS)
         fd, path = tempfile.mkstemp(suffix=".urdf", prefix=f"hri-{robot.name}-")
         try:
             with os.fdopen(fd, "w") as fh:
@@ -44,12 +47,12 @@ class PybulletEngine(EngineBase):
             os.unlink(path)
         index = {client.getJointInfo(body, i)[1].decode(): i
                  for i in range(client.getNumJoints(body))}
-        self._client, self._body, self.robot = client, body, robot
+        self._client, self._body = client, body
+        self._prepare(robot)
         self._joints = [index[n] for n in robot.all_joint_names]
-        self._commanded = np.array([robot.all_joint_names.index(n) for n in robot.joint_names])
-        self._lo = np.array([j.lower for j in robot.joints])
-        self._hi = np.array([j.upper for j in robot.joints])
         self._forces = [j.effort for j in robot.joints]
+        n = len(self._joints)
+        self._gains = ([0.0] * n, [POSITION_GAIN] * n, [VELOCITY_GAIN] * n)
         for joint, j in zip(robot.joints, self._joints, strict=True):
             client.changeDynamics(body, j, linearDamping=0.0, angularDamping=0.0,
                                   jointDamping=0.0, jointLowerLimit=joint.lower,
@@ -59,21 +62,20 @@ class PybulletEngine(EngineBase):
     def reset(self, q: np.ndarray | None = None) -> None:
         robot = self._robot()
         q = robot.pose("neutral") if q is None else q
-        full = np.clip(self._checked_targets(q), self._lo, self._hi)
+        full = self._checked_targets(q)
         for j, value in zip(self._joints, full, strict=True):
             self._client.resetJointState(self._body, j, float(value), 0.0)
         self._command(full)
 
     def _command(self, full: np.ndarray) -> None:
-        n = len(self._joints)
+        velocities, kp, kd = self._gains
         self._client.setJointMotorControlArray(
             self._body, self._joints, pybullet.POSITION_CONTROL,
-            targetPositions=full.tolist(), targetVelocities=[0.0] * n,
-            positionGains=[POSITION_GAIN] * n, velocityGains=[VELOCITY_GAIN] * n,
-            forces=self._forces)
+            targetPositions=full.tolist(), targetVelocities=velocities,
+            positionGains=kp, velocityGains=kd, forces=self._forces)
 
     def set_targets(self, q: np.ndarray) -> None:
-        self._command(np.clip(self._checked_targets(q), self._lo, self._hi))
+        self._command(self._checked_targets(q))
 
     def step(self, n: int = 1) -> None:
         for _ in range(int(n)):
