@@ -45,11 +45,15 @@ class FusionEnsemble(ClassifierMixin, BaseEstimator):
         self.classes_ = self.dcnn_.classes_
         return self
 
+    def assemble(self, knn: AngleKNN, dcnn: EmgCNN) -> FusionEnsemble:
+        """An ensemble with these parameters around two already fitted members."""
+        out = clone(self)
+        out.knn_, out.dcnn_, out.classes_ = knn, dcnn, dcnn.classes_
+        return out
+
     def with_dcnn(self, dcnn: EmgCNN) -> FusionEnsemble:
         """A new ensemble: the same k-NN, a retrained DCNN (Algorithm 1, line 6)."""
-        out = clone(self)
-        out.knn_, out.dcnn_, out.classes_ = self.knn_, dcnn, dcnn.classes_
-        return out
+        return self.assemble(self.knn_, dcnn)
 
     def vision_available(self, X: np.ndarray) -> np.ndarray:
         angles, _ = split_fused(X, self.window)

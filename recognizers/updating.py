@@ -17,56 +17,77 @@ Windows without a vision label (occluded) are never kept: nothing can label them
 from __future__ import annotations
 
 import copy
+import time
 from typing import Literal
 
 import numpy as np
 from sklearn.base import clone
 
 from common.errors import UserError
+from recognizers.emg_cnn import EmgCNN
 from recognizers.fusion_ensemble import FusionEnsemble
 from recognizers.rps_windows import split_fused
 
 
 class UpdatingModule:
-    """Wraps a fitted `FusionEnsemble`; `observe` classifies and updates when triggered."""
+    """Algorithm 1 around a fitted DCNN and, optionally, the ensemble it belongs to.
 
-    def __init__(self, ensemble: FusionEnsemble, X_old: np.ndarray, y_old: np.ndarray,
-                 eta: int = 40, mode: Literal["finetune", "scratch"] = "finetune",
-                 finetune_epochs: int = 15) -> None:
+    `observe(X)` takes fused windows and uses the ensemble's k-NN for y^φ;
+    `observe_labels(emg, y_vision)` takes sEMG windows and a vision label from elsewhere
+    (e.g. a recording's annotation, when there is no Leap).
+    """
+
+    def __init__(self, dcnn: EmgCNN, s_old: np.ndarray, y_old: np.ndarray, eta: int = 40,
+                 mode: Literal["finetune", "scratch"] = "finetune", finetune_epochs: int = 15,
+                 ensemble: FusionEnsemble | None = None) -> None:
         if mode not in ("finetune", "scratch"):
             raise UserError(f"updating mode must be finetune or scratch, got {mode!r}")
         if eta < 1:
             raise UserError(f"updating threshold eta must be at least 1, got {eta}")
-        self.ensemble = ensemble
-        _, self._s_old = split_fused(X_old, ensemble.window)
-        self._y_old = np.asarray(y_old)
+        self.dcnn, self.ensemble = dcnn, ensemble
+        self._s_old, self._y_old = np.asarray(s_old, dtype=np.float32), np.asarray(y_old)
         self.eta, self.mode, self.finetune_epochs = eta, mode, finetune_epochs
         self._stream_s: list[np.ndarray] = []
         self._stream_y: list[object] = []
         self.pending = 0  # L_dnew: kept (inconsistent) windows since the last retraining
         self.kept = 0
         self.retrains = 0
+        self.retrain_seconds = 0.0
+
+    @classmethod
+    def for_ensemble(cls, ensemble: FusionEnsemble, X_old: np.ndarray, y_old: np.ndarray,
+                     **kwargs: object) -> UpdatingModule:
+        _, s_old = split_fused(X_old, ensemble.window)
+        return cls(ensemble.dcnn_, s_old, y_old, ensemble=ensemble, **kwargs)
 
     def observe(self, X: np.ndarray) -> np.ndarray:
         """Classify fused windows with the current ensemble, then run Algorithm 1 on them."""
+        if self.ensemble is None:
+            raise UserError("observe() needs an ensemble; use observe_labels() for sEMG only")
         labels = self.ensemble.predict(X)
-        p_vision, p_semg, seen = self.ensemble.member_proba(X)
-        classes = self.ensemble.classes_
-        y_phi, y_s = classes[p_vision.argmax(1)], classes[p_semg.argmax(1)]
+        p_vision, _, seen = self.ensemble.member_proba(X)
+        y_phi = self.ensemble.classes_[p_vision.argmax(1)]
         _, emg = split_fused(X, self.ensemble.window)
-        for i in np.flatnonzero(seen):
-            self._stream_s.append(emg[i])
-            self._stream_y.append(y_phi[i])
-            if y_phi[i] != y_s[i]:  # line 1–2: inconsistent → new data with vision label
+        self.observe_labels(emg[seen], y_phi[seen])
+        return labels
+
+    def observe_labels(self, emg: np.ndarray, y_vision: np.ndarray) -> np.ndarray:
+        """sEMG windows with their vision labels; returns the DCNN's labels (before update)."""
+        y_s = self.dcnn.predict(emg) if len(emg) else np.asarray([])
+        for window, y_phi, y in zip(emg, y_vision, y_s, strict=True):
+            self._stream_s.append(window)
+            self._stream_y.append(y_phi)
+            if y_phi != y:  # line 1–2: inconsistent → new data, with the vision label
                 self.pending += 1
                 self.kept += 1
         if self.pending > self.eta:  # line 3–4: L_dnew > η
             self._retrain()
-        return labels
+        return y_s
 
     def _retrain(self) -> None:
+        start = time.perf_counter()
         s_new, y_new = np.stack(self._stream_s), np.asarray(self._stream_y)
-        old = self.ensemble.dcnn_
+        old = self.dcnn
         if self.mode == "scratch":
             dcnn = clone(old).fit(np.concatenate([self._s_old, s_new]),
                                   np.concatenate([self._y_old, y_new]))
@@ -75,9 +96,12 @@ class UpdatingModule:
             dcnn.classes_, dcnn.module_ = old.classes_, copy.deepcopy(old.module_)
             dcnn.n_features_in_ = old.n_features_in_
             dcnn.partial_fit(s_new, y_new, epochs=self.finetune_epochs)
-        self.ensemble = self.ensemble.with_dcnn(dcnn)  # line 5–7: only the DCNN changes
+        self.dcnn = dcnn  # line 5: only the DCNN is retrained
+        if self.ensemble is not None:  # line 6–7: the new ensemble, same k-NN
+            self.ensemble = self.ensemble.with_dcnn(dcnn)
         self._s_old = np.concatenate([self._s_old, s_new])
         self._y_old = np.concatenate([self._y_old, y_new])
         self._stream_s, self._stream_y = [], []
         self.pending = 0
         self.retrains += 1
+        self.retrain_seconds += time.perf_counter() - start

@@ -1,0 +1,298 @@
+"""`rps-match`: AdaRL-MDF — Leap + Myo fusion, the updating module, Q-learning / Sarsa,
+and a uHand that plays rock-paper-scissors; plus fair play beyond the paper.
+
+Stages (each reports progress and its tables as soon as they exist):
+1. synthetic subjects (10 train + 2 test) → Table 1 (Ensemble, k-NN, DCNN);
+2. interference (rotation, gains, new subject) → the updating module → Table 2;
+3. Leap occlusion → the ensemble falls back on sEMG;
+4. Q-learning and Sarsa for each reward ratio and epoch count → Table 3, Q-tables (live),
+   Q-value evolution for γ ∈ rl_gammas (Figs. 8–9);
+5. fair play: the league table against seven opponents;
+6. with `emg_dataset = "roshambo"`: the DCNN on real Myo data (LOSO, interference);
+7. the robot: uHand shows its answer each round (frames).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from common.settings import data_dir
+from performers.rps import make_subjects
+from recognizers.emg_cnn import EmgCNN
+from recognizers.fusion_ensemble import FusionEnsemble
+from recognizers.rps_windows import KalmanSettings
+from scenarios.events import Events, Figure
+from scenarios.result import Result
+from scenarios.rps_fairplay import FairPlaySettings, league
+from scenarios.rps_recognition import (
+    UpdateSettings,
+    interferences,
+    occlusion_table,
+    subject_windows,
+    table1,
+    table2,
+    update_experiment,
+)
+from scenarios.rps_rl import (
+    GESTURES,
+    METHODS,
+    OUTCOMES,
+    RULES,
+    Selection,
+    evaluate,
+    outcome,
+    outcome_values,
+    parse_ratio,
+    q_table_rows,
+    train,
+)
+from scenarios.spec import Scenario
+from sensors.roshambo import read_roshambo
+
+
+@dataclass(frozen=True)
+class RPSMatchConfig:
+    """Every field has a default that runs; presets change a few."""
+
+    seed: int = 0
+    emg_dataset: Literal["synthetic", "roshambo"] = "synthetic"
+    data_dir: str | None = None
+    engine: str = field(default="mujoco", metadata={"choices": ("mujoco", "pybullet")})
+    train_subjects: int = 10
+    test_subjects: int = 2
+    seconds: float = 60.0  # each gesture held this long
+    kalman_q: float = 0.5
+    kalman_r: float = 4.0
+    knn_neighbors: int = 5
+    cnn_epochs: int = 12
+    cnn_width: int = 16
+    cnn_lr: float = 0.003
+    vision_weight: float = 0.5
+    eta: int = 20
+    update_mode: Literal["finetune", "scratch"] = "finetune"
+    finetune_epochs: int = 15
+    occlusion_rate: float = 1.0  # finger-occlusion episodes per second
+    rl_ratios: tuple[str, ...] = ("3:2:1", "3:1:0", "3:0:0")
+    rl_epochs: tuple[int, ...] = (1000, 2000, 3000, 4000, 5000)
+    rl_gamma: float = 0.1
+    rl_gammas: tuple[float, ...] = (0.1, 0.3, 0.5)
+    rl_alpha: float = 0.001
+    rl_q0: float = 1.0
+    rl_selection: str = field(default="proportional", metadata={"choices": RULES})
+    rl_epsilon: float = 0.1
+    rl_temperature: float = 0.5
+    rl_eval_rounds: int = 600
+    league_rounds: int = 2000
+    league_memory: int = 1
+    robot_rounds: int = 6
+    robot_ratio: str = "3:1:0"
+    frame_size: int = 240
+
+    def __post_init__(self) -> None:
+        for ratio in (*self.rl_ratios, self.robot_ratio):
+            parse_ratio(ratio)
+
+
+def _ratio_key(ratio: str) -> str:
+    return "-".join(f"{float(p):g}" for p in ratio.split(":"))
+
+
+def _recognition(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
+                 result: Result, tick) -> FusionEnsemble:
+    kalman = KalmanSettings(config.kalman_q, config.kalman_r)
+    people = make_subjects(config.train_subjects + config.test_subjects, rng)
+    events.log(f"recording {len(people)} synthetic subjects, {config.seconds:g} s per gesture")
+    data = subject_windows(people, config.seconds, kalman, rng, tick)
+    is_train = data.subject <= config.train_subjects
+    train, test = data.take(is_train), data.take(~is_train)
+    base = FusionEnsemble(config.knn_neighbors, config.cnn_epochs, config.cnn_width,
+                          config.cnn_lr, config.vision_weight, seed=config.seed)
+    rows, ensemble = table1(base, train, test)
+    result.tables["table1"] = rows
+    events.table("table1", rows)
+    for row, key in zip(rows, ("ensemble", "knn", "dcnn"), strict=True):
+        result.metrics[f"{key}.accuracy"] = row["accuracy"]
+    result.models["dcnn"] = ensemble.dcnn_.module_.state_dict()
+    tick()
+
+    settings = UpdateSettings(config.eta, config.update_mode, config.finetune_epochs)
+    interference_rows = []
+    for name, disturbed in interferences(test, len(people), config.seconds, kalman,
+                                         rng).items():
+        events.check_cancelled()
+        row, module, later = update_experiment(name, ensemble, train, test, disturbed,
+                                               settings, rng)
+        interference_rows.append(row)
+        events.table("interference", interference_rows)
+        if name.startswith("armband"):
+            result.metrics["dcnn.accuracy.interfered"] = row["dcnn.interfered"]
+            result.metrics["dcnn.accuracy.updated"] = row["dcnn.updated"]
+            result.tables["table2"] = table2(row, module, later)
+            events.table("table2", result.tables["table2"])
+        tick()
+    result.tables["interference"] = interference_rows
+
+    rows = occlusion_table(ensemble, config.train_subjects, config.test_subjects,
+                           config.seconds, config.occlusion_rate, kalman, rng)
+    result.tables["occlusion"] = rows
+    events.table("occlusion", rows)
+    result.metrics["ensemble.accuracy.occluded"] = rows[-1]["accuracy"]
+    result.metrics["knn.accuracy.occluded"] = rows[0]["accuracy"]
+    tick()
+    return ensemble
+
+
+def _reinforcement(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
+                   result: Result, tick) -> dict[str, np.ndarray]:
+    selection = Selection(config.rl_selection, config.rl_epsilon, config.rl_temperature)
+    table3: list[dict] = []
+    tables: dict[str, np.ndarray] = {}
+    last = max(config.rl_epochs)
+    for epochs in sorted(config.rl_epochs):
+        for method in METHODS:
+            row: dict = {"epoch": epochs, "method": "QL" if method == "qlearning" else "Sarsa"}
+            for ratio in config.rl_ratios:
+                name = f"qtable.{method}.{_ratio_key(ratio)}"
+
+                def live(epoch: int, q: np.ndarray, name: str = name) -> None:
+                    if epoch % 1000 == 0:
+                        events.table(name, q_table_rows(q))
+
+                trained = train(method, parse_ratio(ratio), config.rl_gamma, epochs, rng,
+                                config.rl_alpha, config.rl_q0, selection,
+                                on_snapshot=live if epochs == last else None)
+                scores = evaluate(trained.q, config.rl_eval_rounds, rng, selection)
+                for k in OUTCOMES:
+                    row[f"{ratio} {k}"] = round(100 * scores[k], 2)
+                if epochs == last:
+                    tables[ratio + method] = trained.q
+                    result.tables[name] = q_table_rows(trained.q)
+                    for k in OUTCOMES:
+                        result.metrics[f"rl.{method}.{_ratio_key(ratio)}.{k}"] = scores[k]
+            table3.append(row)
+            events.table("table3", table3)
+            events.check_cancelled()
+        tick()
+    result.tables["table3"] = table3
+
+    for method, fig in (("qlearning", "fig8_qlearning_q_values"), ("sarsa", "fig9_sarsa_q_values")):
+        lines = {}
+        for gamma in config.rl_gammas:
+            trained = train(method, parse_ratio(config.rl_ratios[0]), gamma, last, rng,
+                            config.rl_alpha, config.rl_q0, selection)
+            for k, values in outcome_values(trained.snapshots).items():
+                lines[f"γ={gamma:g} {k}"] = (trained.snapshot_epochs, values)
+        figure = Figure.lines(f"{method}: mean Q of winning / drawing / losing answers "
+                              f"({config.rl_ratios[0]})", lines, "epoch", "Q value")
+        result.figures[fig] = figure
+        events.figure(fig, figure)
+    tick()
+    return tables
+
+
+def _fair_play(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
+               result: Result, tick) -> None:
+    settings = FairPlaySettings(rounds=config.league_rounds, memory=config.league_memory)
+    rows = league(settings, rng, on_row=lambda r: events.table("league", r))
+    result.tables["league"] = rows
+    for row in rows:
+        result.metrics[f"league.{row['opponent']}.win"] = row["win"]
+    tick()
+
+
+def _roshambo(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
+              result: Result, tick) -> None:
+    from scenarios.rps_roshambo import interference_row, loso_table, session_windows
+
+    data = session_windows(read_roshambo(data_dir(config.data_dir)))
+    events.log(f"roshambo: {len(data.y)} pure gesture windows from "
+               f"{len(np.unique(data.subject))} subjects")
+
+    def make() -> EmgCNN:
+        return EmgCNN(width=config.cnn_width, epochs=config.cnn_epochs, lr=config.cnn_lr,
+                      seed=config.seed)
+
+    rows = loso_table(data, make, tick)
+    result.tables["roshambo_loso"] = rows
+    events.table("roshambo_loso", rows)
+    result.metrics["roshambo.dcnn.loso_accuracy"] = float(np.mean([r["accuracy"]
+                                                                   for r in rows]))
+    row = interference_row(data, make, config.eta, config.update_mode,
+                           config.finetune_epochs, rng)
+    result.tables["roshambo_interference"] = [row]
+    events.table("roshambo_interference", [row])
+    result.metrics["roshambo.dcnn.accuracy.interfered"] = row["dcnn.interfered"]
+    result.metrics["roshambo.dcnn.accuracy.updated"] = row["dcnn.updated"]
+    tick()
+
+
+def _robot_rounds(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
+                  result: Result, q: np.ndarray, tick) -> None:
+    from scenarios.rps_robot import RobotHand
+
+    choose = Selection(config.rl_selection, config.rl_epsilon, config.rl_temperature).chooser()
+    rows = []
+    with RobotHand(config.engine, size=config.frame_size) as hand:
+        for i in range(config.robot_rounds):
+            events.check_cancelled()
+            human = int(rng.integers(3))
+            robot = choose(q[human].tolist(), float(rng.random()), float(rng.random()))
+            name = f"round{i + 1:02d}-{GESTURES[human]}-vs-{GESTURES[robot]}"
+            rgb = hand.show(GESTURES[robot])
+            result.frames[name] = rgb
+            events.frame(name, rgb)
+            rows.append({"round": i + 1, "human": GESTURES[human], "robot": GESTURES[robot],
+                         "outcome": OUTCOMES[outcome(human, robot)]})
+            events.table("robot_rounds", rows)
+    result.tables["robot_rounds"] = rows
+    tick()
+
+
+def run(config: RPSMatchConfig, events: Events) -> Result:
+    rng = np.random.default_rng(config.seed)
+    result = Result("rps-match", config)
+    people = config.train_subjects + config.test_subjects
+    total = people + 5 + len(config.rl_epochs) + 1 + 1 + 1
+    if config.emg_dataset == "roshambo":
+        data_dir(config.data_dir)  # fail early, before minutes of work
+        total += 6
+    done = [0]
+
+    def tick() -> None:
+        done[0] += 1
+        events.progress(done[0], total, "rps-match")
+        events.check_cancelled()
+
+    _recognition(config, events, rng, result, tick)
+    q_tables = _reinforcement(config, events, rng, result, tick)
+    _fair_play(config, events, rng, result, tick)
+    if config.emg_dataset == "roshambo":
+        _roshambo(config, events, rng, result, tick)
+    robot_q = q_tables.get(config.robot_ratio + "qlearning")
+    if robot_q is None:
+        robot_q = train("qlearning", parse_ratio(config.robot_ratio), config.rl_gamma,
+                        max(config.rl_epochs), rng, config.rl_alpha, config.rl_q0).q
+    _robot_rounds(config, events, rng, result, robot_q, tick)
+    return result
+
+
+SCENARIO = Scenario(
+    name="rps-match",
+    title="Rock-paper-scissors with a robot hand (AdaRL-MDF)",
+    paper="An adaptive reinforcement learning-based multimodal data fusion framework for "
+          "human-robot confrontation gaming (Qi, Fan, Karimi, Su)",
+    summary="Leap angles (Kalman, k-NN) + Myo sEMG (1-D CNN) ensemble, the updating module, "
+            "Q-learning/Sarsa choosing the uHand's gesture, fair-play league",
+    config_class=RPSMatchConfig,
+    run=run,
+    presets={
+        "quick": {"seconds": 20.0, "cnn_epochs": 10, "league_rounds": 1500,
+                  "robot_rounds": 3},
+        "paper": {"seconds": 60.0, "cnn_epochs": 15, "league_rounds": 5000,
+                  "robot_rounds": 6},
+    },
+    key_metric="ensemble.accuracy",
+)

@@ -1,0 +1,177 @@
+"""The paper's recognition experiments on synthetic subjects: Tables 1–2, interference,
+occlusion.
+
+Protocol (paper §5): train on 10 subjects, test on 2 new ones. Interference: the test
+subjects' windows are disturbed (armband rotated by one electrode = EMG channels rolled
+by one; new electrode gains; a very different new subject). Each disturbed recording is
+split in time: its first half streams through the updating module (Algorithm 1), its
+second half measures accuracy before and after.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from performers.rps import RPSSubject, make_subject, make_subjects, record_session
+from recognizers.angle_knn import AngleKNN
+from recognizers.fusion_ensemble import FusionEnsemble
+from recognizers.rps_windows import KalmanSettings, fused_windows, roll_channels, split_fused
+from recognizers.updating import UpdatingModule
+
+
+@dataclass
+class Windows:
+    """Fused windows with labels, subject and position within their recording (0..1)."""
+
+    X: np.ndarray
+    y: np.ndarray
+    subject: np.ndarray
+    position: np.ndarray
+
+    def take(self, mask: np.ndarray) -> Windows:
+        return Windows(self.X[mask], self.y[mask], self.subject[mask], self.position[mask])
+
+    def with_emg(self, X: np.ndarray) -> Windows:
+        return Windows(X, self.y, self.subject, self.position)
+
+
+def subject_windows(subjects: list[RPSSubject], seconds: float, kalman: KalmanSettings,
+                    rng: np.random.Generator, tick: Callable[[], None] = lambda: None,
+                    size: int = 100, step: int = 50) -> Windows:
+    parts = []
+    for subject in subjects:
+        for rec in record_session(subject, seconds, rng):
+            X = fused_windows(rec.leap, rec.myo, kalman, size, step)
+            n = len(X)
+            parts.append(Windows(X, np.full(n, rec.gesture), np.full(n, subject.id),
+                                 np.arange(n) / max(n - 1, 1)))
+        tick()
+    return Windows(*(np.concatenate([getattr(p, f) for p in parts])
+                     for f in ("X", "y", "subject", "position")))
+
+
+def _timed(fn: Callable[[], object]) -> tuple[object, float]:
+    start = time.perf_counter()
+    out = fn()
+    return out, time.perf_counter() - start
+
+
+def table1(ensemble: FusionEnsemble, train: Windows, test: Windows) -> tuple[list[dict],
+                                                                              FusionEnsemble]:
+    """Accuracy and training / testing time of Ensemble, k-NN and DCNN (paper Table 1)."""
+    angles, emg = split_fused(train.X, ensemble.window)
+    t_angles, t_emg = split_fused(test.X, ensemble.window)
+    seen = ~np.isnan(angles).any(axis=1)
+    knn, knn_fit = _timed(lambda: AngleKNN(ensemble.n_neighbors).fit(angles[seen],
+                                                                     train.y[seen]))
+    dcnn, dcnn_fit = _timed(lambda: ensemble.make_dcnn().fit(emg, train.y))
+    fitted = ensemble.assemble(knn, dcnn)
+    knn_acc, knn_test = _timed(lambda: float(np.mean(knn.predict(t_angles) == test.y)))
+    dcnn_acc, dcnn_test = _timed(lambda: float(np.mean(dcnn.predict(t_emg) == test.y)))
+    ens_acc, ens_test = _timed(lambda: float(np.mean(fitted.predict(test.X) == test.y)))
+    rows = [
+        {"method": "Ensemble", "accuracy": ens_acc, "training_s": knn_fit + dcnn_fit,
+         "testing_s": ens_test, "paper_accuracy": 1.0, "paper_training_s": 123.25,
+         "paper_testing_s": 0.42},
+        {"method": "k-NN", "accuracy": knn_acc, "training_s": knn_fit, "testing_s": knn_test,
+         "paper_accuracy": 1.0, "paper_training_s": 1.44, "paper_testing_s": 0.05},
+        {"method": "DCNN", "accuracy": dcnn_acc, "training_s": dcnn_fit,
+         "testing_s": dcnn_test, "paper_accuracy": 0.9222, "paper_training_s": 121.48,
+         "paper_testing_s": 0.47},
+    ]
+    return [{k: round(v, 4) if isinstance(v, float) else v for k, v in r.items()}
+            for r in rows], fitted
+
+
+def scale_channels(X: np.ndarray, gains: np.ndarray, size: int = 100) -> np.ndarray:
+    """New electrode contact: every EMG channel multiplied by its gain, clipped to int8."""
+    angles, emg = split_fused(X, size)
+    emg = np.clip(np.round(emg * gains[None, :, None]), -128, 127)
+    return np.concatenate([angles, emg.reshape(len(X), -1)], axis=1).astype(np.float32)
+
+
+@dataclass(frozen=True)
+class UpdateSettings:
+    eta: int = 40
+    mode: str = "finetune"
+    finetune_epochs: int = 15
+    batch: int = 10
+
+
+def update_experiment(name: str, ensemble: FusionEnsemble, train: Windows, clean: Windows,
+                      disturbed: Windows, settings: UpdateSettings,
+                      rng: np.random.Generator) -> tuple[dict, UpdatingModule, Windows]:
+    """Before/after accuracy of one interference; returns the row, the module, the test half."""
+    stream = disturbed.take(disturbed.position < 0.5)
+    test = disturbed.take(disturbed.position >= 0.5)
+    clean_test = clean.take(clean.position >= 0.5)
+    _, s_clean = split_fused(clean_test.X, ensemble.window)
+    _, s_test = split_fused(test.X, ensemble.window)
+    module = UpdatingModule.for_ensemble(ensemble, train.X, train.y, eta=settings.eta,
+                                         mode=settings.mode,
+                                         finetune_epochs=settings.finetune_epochs)
+    order = rng.permutation(len(stream.y))  # the stream arrives as a game would: mixed
+    for start in range(0, len(order), settings.batch):
+        module.observe(stream.X[order[start:start + settings.batch]])
+    row = {
+        "interference": name,
+        "dcnn.clean": float(np.mean(ensemble.dcnn_.predict(s_clean) == clean_test.y)),
+        "dcnn.interfered": float(np.mean(ensemble.dcnn_.predict(s_test) == test.y)),
+        "dcnn.updated": float(np.mean(module.dcnn.predict(s_test) == test.y)),
+        "ensemble.interfered": float(np.mean(ensemble.predict(test.X) == test.y)),
+        "ensemble.updated": float(np.mean(module.ensemble.predict(test.X) == test.y)),
+        "kept_windows": module.kept, "retrains": module.retrains,
+        "retrain_s": module.retrain_seconds,
+    }
+    return {k: round(v, 4) if isinstance(v, float) else v for k, v in row.items()}, module, test
+
+
+def interferences(test: Windows, n_subjects: int, seconds: float, kalman: KalmanSettings,
+                  rng: np.random.Generator) -> dict[str, Windows]:
+    """The three disturbances of the updating experiment, applied to the test subjects."""
+    gains = np.exp(rng.normal(0.0, 1.0, 8))
+    newcomer = [make_subject(n_subjects + 1, rng, variability=3.0)]
+    return {
+        "armband rotated by one electrode": test.with_emg(roll_channels(test.X, 1)),
+        "electrode gains changed": test.with_emg(scale_channels(test.X, gains)),
+        "new subject": subject_windows(newcomer, seconds, kalman, rng),
+    }
+
+
+def table2(row: dict, module: UpdatingModule, test: Windows) -> list[dict]:
+    """Paper Table 2 after updating (rotation): accuracy and times of the three models."""
+    knn_acc, knn_test = _timed(lambda: float(np.mean(
+        module.ensemble.knn_.predict(split_fused(test.X)[0]) == test.y)))
+    dcnn_acc, dcnn_test = _timed(lambda: float(np.mean(
+        module.dcnn.predict(split_fused(test.X)[1]) == test.y)))
+    ens_acc, ens_test = _timed(lambda: float(np.mean(module.ensemble.predict(test.X) == test.y)))
+    rows = [
+        {"method": "Ensemble", "accuracy": ens_acc, "training_s": row["retrain_s"],
+         "testing_s": ens_test, "paper_accuracy": 1.0, "paper_training_s": 145.46},
+        {"method": "k-NN", "accuracy": knn_acc, "training_s": 0.0, "testing_s": knn_test,
+         "paper_accuracy": 1.0, "paper_training_s": 0.0},
+        {"method": "DCNN", "accuracy": dcnn_acc, "training_s": row["retrain_s"],
+         "testing_s": dcnn_test, "paper_accuracy": 1.0, "paper_training_s": 145.46},
+    ]
+    return [{k: round(v, 4) if isinstance(v, float) else v for k, v in r.items()} for r in rows]
+
+
+def occlusion_table(ensemble: FusionEnsemble, n_train: int, n_test: int, seconds: float,
+                    rate: float, kalman: KalmanSettings, rng: np.random.Generator) -> list[dict]:
+    """Fresh test subjects with occluded fingers and lost hands: who still recognises?"""
+    people = make_subjects(n_train + n_test, rng, occlusion=rate)[n_train:]
+    occluded = subject_windows(people, seconds, kalman, rng)
+    angles, emg = split_fused(occluded.X, ensemble.window)
+    seen = ensemble.vision_available(occluded.X)
+    acc = {
+        "k-NN": float(np.mean(ensemble.knn_.predict(angles) == occluded.y)),
+        "DCNN": float(np.mean(ensemble.dcnn_.predict(emg) == occluded.y)),
+        "Ensemble": float(np.mean(ensemble.predict(occluded.X) == occluded.y)),
+    }
+    return [{"method": m, "accuracy": round(a, 4), "vision_complete": round(float(seen.mean()), 4),
+             "occlusion_per_s": rate} for m, a in acc.items()]
+
