@@ -26,3 +26,13 @@ def data_dir(explicit: str | Path | None = None) -> Path:
 def runs_dir() -> Path:
     """Where run directories go: `HRI_RUNS_DIR`, else `./runs`."""
     return Path(os.environ.get("HRI_RUNS_DIR", "runs"))
+
+
+def cache_dir() -> Path:
+    """Where reusable generated artefacts go (synthetic video sets, default models):
+    `HRI_CACHE_DIR`, else `$XDG_CACHE_HOME/hri-console`, else `~/.cache/hri-console`."""
+    explicit = os.environ.get("HRI_CACHE_DIR")
+    if explicit:
+        return Path(explicit).expanduser()
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base).expanduser() / "hri-console"
