@@ -20,6 +20,11 @@ Vec3 = tuple[float, float, float]
 RGBA = tuple[float, float, float, float]
 
 DENSITY = 600.0  # kg/m³: light plastic shells; keeps small links from being too stiff
+# a link with no shapes sits between two joints of one multi-DoF joint: it stands for the
+# motor housing there. Near-zero values here leave PyBullet's solver ill-conditioned
+# (the shoulder lagged 12° in a sweep); a housing's real mass keeps both engines tracking.
+HOUSING_MASS = 0.1
+HOUSING_INERTIA = 1e-4
 
 
 @dataclass(frozen=True)
@@ -230,7 +235,7 @@ def _v(values: tuple[float, ...]) -> str:
 
 
 def _link_urdf(link: Link) -> list[str]:
-    masses = [max(g.volume() * DENSITY, 1e-3) for g in link.geoms] or [0.02]
+    masses = [max(g.volume() * DENSITY, 1e-3) for g in link.geoms] or [HOUSING_MASS]
     total = float(sum(masses))
     if link.geoms:
         com = sum(m * np.asarray(g.xyz) for m, g in zip(masses, link.geoms, strict=True)) / total
@@ -240,7 +245,7 @@ def _link_urdf(link: Link) -> list[str]:
             # diagonal approximation: rotated primitives keep their principal moments
             inertia += g.inertia_diag(m) + m * (np.dot(d, d) - d * d)
     else:
-        com, inertia = np.zeros(3), np.full(3, 1e-5)
+        com, inertia = np.zeros(3), np.full(3, HOUSING_INERTIA)
     inertia = np.maximum(inertia, 1e-6)
     lines = [
         f"  <link name={quoteattr(link.name)}>",

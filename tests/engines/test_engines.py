@@ -17,8 +17,8 @@ ROBOTS = names()
 # RMS error under TRACK_RMS_DEG on each engine; the two engines' joint trajectories stay
 # within PARITY_MAX_DEG of each other at every sample
 TRACK_RMS_DEG = 1.5
-TRACK_MAX_DEG = 6.0
-PARITY_MAX_DEG = 5.0
+TRACK_MAX_DEG = 4.0
+PARITY_MAX_DEG = 3.0
 
 
 def every_joint_sweep(robot, seconds: float = 1.5) -> Trajectory:
