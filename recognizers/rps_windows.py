@@ -16,6 +16,7 @@ the Leap did not see that finger for most of the window; consumers decide what t
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,9 +80,10 @@ def fused_windows(leap: list[LeapFrame], myo: MyoRecording, kalman: KalmanSettin
     angles = align(leap_t, filtered, ~np.isnan(raw), myo.timestamps)
     emg = frame_windows(myo.emg.astype(np.float32), size, step)  # [w, size, 8]
     ang = frame_windows(angles, size, step)  # [w, size, 15]
-    with np.errstate(all="ignore"):
-        seen = np.mean(~np.isnan(ang), axis=1)
-        mean = np.nanmean(np.where(np.isnan(ang), np.nan, ang), axis=1)
+    seen = np.mean(~np.isnan(ang), axis=1)
+    with warnings.catch_warnings():  # an all-NaN window is expected (hand lost)
+        warnings.simplefilter("ignore", RuntimeWarning)
+        mean = np.nanmean(ang, axis=1)
     mean[seen < 0.5] = np.nan
     flat = np.transpose(emg, (0, 2, 1)).reshape(len(emg), CHANNELS * size)
     return np.concatenate([mean, flat], axis=1).astype(np.float32)

@@ -5,12 +5,13 @@ triggers, as in the paper: (1) a window whose sEMG label y^s differs from y^φ i
 with the vision label (the "new data"); (2) once more than η windows are kept, only the
 DCNN is retrained and the ensemble is rebuilt around it.
 
-What the retraining sees: the kept windows plus the windows of the same stream on which
-the two sensors agreed (also vision-labelled). The paper retrains on old ∪ new; with an
-armband turned by one electrode, old rock windows look like new scissors ones, so the
-old set contradicts the new and must not outvote it. `mode="scratch"` retrains a fresh
-DCNN on old ∪ stream (the paper's reading), `mode="finetune"` continues from the current
-weights on the stream only (the default: it is the one that restores accuracy quickly).
+What the retraining sees: every vision-labelled window streamed so far — the kept
+(inconsistent) ones and those on which the two sensors agreed. The paper retrains on
+old ∪ new; with an armband turned by one electrode, old rock windows look like new
+scissors ones, so the old set contradicts the new and must not outvote it.
+`mode="scratch"` retrains a fresh DCNN on old ∪ stream (the paper's reading),
+`mode="finetune"` continues from the current weights on the stream only (the default:
+it is the one that restores accuracy quickly).
 Windows without a vision label (occluded) are never kept: nothing can label them.
 """
 
@@ -86,7 +87,7 @@ class UpdatingModule:
 
     def _retrain(self) -> None:
         start = time.perf_counter()
-        s_new, y_new = np.stack(self._stream_s), np.asarray(self._stream_y)
+        s_new, y_new = np.stack(self._stream_s), np.asarray(self._stream_y)  # all streamed
         old = self.dcnn
         if self.mode == "scratch":
             dcnn = clone(old).fit(np.concatenate([self._s_old, s_new]),
@@ -99,9 +100,6 @@ class UpdatingModule:
         self.dcnn = dcnn  # line 5: only the DCNN is retrained
         if self.ensemble is not None:  # line 6–7: the new ensemble, same k-NN
             self.ensemble = self.ensemble.with_dcnn(dcnn)
-        self._s_old = np.concatenate([self._s_old, s_new])
-        self._y_old = np.concatenate([self._y_old, y_new])
-        self._stream_s, self._stream_y = [], []
         self.pending = 0
         self.retrains += 1
         self.retrain_seconds += time.perf_counter() - start

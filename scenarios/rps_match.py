@@ -14,6 +14,7 @@ Stages (each reports progress and its tables as soon as they exist):
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -29,6 +30,7 @@ from scenarios.result import Result
 from scenarios.rps_fairplay import FairPlaySettings, league
 from scenarios.rps_recognition import (
     UpdateSettings,
+    Windows,
     interferences,
     occlusion_table,
     subject_windows,
@@ -101,7 +103,7 @@ def _ratio_key(ratio: str) -> str:
 
 
 def _recognition(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
-                 result: Result, tick) -> FusionEnsemble:
+                 result: Result, tick) -> tuple[FusionEnsemble, Windows]:
     kalman = KalmanSettings(config.kalman_q, config.kalman_r)
     people = make_subjects(config.train_subjects + config.test_subjects, rng)
     events.log(f"recording {len(people)} synthetic subjects, {config.seconds:g} s per gesture")
@@ -142,7 +144,7 @@ def _recognition(config: RPSMatchConfig, events: Events, rng: np.random.Generato
     result.metrics["ensemble.accuracy.occluded"] = rows[-1]["accuracy"]
     result.metrics["knn.accuracy.occluded"] = rows[0]["accuracy"]
     tick()
-    return ensemble
+    return ensemble, test
 
 
 def _reinforcement(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
@@ -230,7 +232,9 @@ def _roshambo(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
 
 
 def _robot_rounds(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
-                  result: Result, q: np.ndarray, tick) -> None:
+                  result: Result, ensemble: FusionEnsemble, test: Windows, q: np.ndarray,
+                  tick) -> None:
+    """Each round: a test subject's window → ensemble → Q-table → the uHand's pose."""
     from scenarios.rps_robot import RobotHand
 
     choose = Selection(config.rl_selection, config.rl_epsilon, config.rl_temperature).chooser()
@@ -238,14 +242,21 @@ def _robot_rounds(config: RPSMatchConfig, events: Events, rng: np.random.Generat
     with RobotHand(config.engine, size=config.frame_size) as hand:
         for i in range(config.robot_rounds):
             events.check_cancelled()
-            human = int(rng.integers(3))
-            robot = choose(q[human].tolist(), float(rng.random()), float(rng.random()))
+            k = int(rng.integers(len(test.y)))
+            start = time.perf_counter()  # the sensor window is complete now
+            seen = GESTURES.index(str(ensemble.predict(test.X[k:k + 1])[0]))
+            robot = choose(q[seen].tolist(), float(rng.random()), float(rng.random()))
+            hand.command(GESTURES[robot])
+            reaction = time.perf_counter() - start
+            human = GESTURES.index(str(test.y[k]))
             name = f"round{i + 1:02d}-{GESTURES[human]}-vs-{GESTURES[robot]}"
             rgb = hand.show(GESTURES[robot])
             result.frames[name] = rgb
             events.frame(name, rgb)
-            rows.append({"round": i + 1, "human": GESTURES[human], "robot": GESTURES[robot],
-                         "outcome": OUTCOMES[outcome(human, robot)]})
+            rows.append({"round": i + 1, "human": GESTURES[human],
+                         "recognised": GESTURES[seen], "robot": GESTURES[robot],
+                         "outcome": OUTCOMES[outcome(human, robot)],
+                         "reaction_ms": round(1000 * reaction, 3)})
             events.table("robot_rounds", rows)
     result.tables["robot_rounds"] = rows
     tick()
@@ -266,7 +277,7 @@ def run(config: RPSMatchConfig, events: Events) -> Result:
         events.progress(done[0], total, "rps-match")
         events.check_cancelled()
 
-    _recognition(config, events, rng, result, tick)
+    ensemble, test = _recognition(config, events, rng, result, tick)
     q_tables = _reinforcement(config, events, rng, result, tick)
     _fair_play(config, events, rng, result, tick)
     if config.emg_dataset == "roshambo":
@@ -275,7 +286,7 @@ def run(config: RPSMatchConfig, events: Events) -> Result:
     if robot_q is None:
         robot_q = train("qlearning", parse_ratio(config.robot_ratio), config.rl_gamma,
                         max(config.rl_epochs), rng, config.rl_alpha, config.rl_q0).q
-    _robot_rounds(config, events, rng, result, robot_q, tick)
+    _robot_rounds(config, events, rng, result, ensemble, test, robot_q, tick)
     return result
 
 
@@ -289,8 +300,8 @@ SCENARIO = Scenario(
     config_class=RPSMatchConfig,
     run=run,
     presets={
-        "quick": {"seconds": 20.0, "cnn_epochs": 10, "league_rounds": 1500,
-                  "robot_rounds": 3},
+        "quick": {"seconds": 30.0, "cnn_epochs": 12, "league_rounds": 2000,
+                  "robot_rounds": 4},
         "paper": {"seconds": 60.0, "cnn_epochs": 15, "league_rounds": 5000,
                   "robot_rounds": 6},
     },

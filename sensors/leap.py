@@ -175,8 +175,9 @@ def _bases(joints: np.ndarray, palm_normal: np.ndarray) -> list:
     return out
 
 
-def _round(v: np.ndarray) -> list[float]:
-    return [round(float(c), 4) for c in v]
+def _round(v: np.ndarray, digits: int = 3) -> list[float]:
+    """Millimetres to 0.01 mm and unit vectors to 0.001 keep a line near 3 kB."""
+    return [round(float(c), digits) for c in v]
 
 
 def frame_to_json(frame: LeapFrame) -> dict:
@@ -185,8 +186,8 @@ def frame_to_json(frame: LeapFrame) -> dict:
     for hand in frame.hands:
         hands.append({
             "confidence": 1.0, "direction": _round(hand.direction), "id": hand.id,
-            "palmNormal": _round(hand.palm_normal), "palmPosition": _round(hand.palm_position),
-            "palmVelocity": [0.0, 0.0, 0.0], "stabilizedPalmPosition": _round(hand.palm_position),
+            "palmNormal": _round(hand.palm_normal), "palmPosition": _round(hand.palm_position, 2),
+            "palmVelocity": [0.0, 0.0, 0.0], "stabilizedPalmPosition": _round(hand.palm_position, 2),
             "timeVisible": 0.0, "type": hand.handedness,
         })
         for kind, finger in sorted(hand.fingers.items()):
@@ -195,12 +196,12 @@ def frame_to_json(frame: LeapFrame) -> dict:
             tip_dir = j[4] - j[3]
             pointables.append({
                 "bases": _bases(j, hand.palm_normal),
-                **{name: _round(p) for name, p in zip(JOINT_FIELDS, j, strict=True)},
+                **{name: _round(p, 2) for name, p in zip(JOINT_FIELDS, j, strict=True)},
                 "direction": _round(tip_dir / (np.linalg.norm(tip_dir) or 1.0)),
                 "extended": bool(bone[1:].sum() * 0.9 < np.linalg.norm(j[4] - j[1])),
                 "handId": hand.id, "id": hand.id * 10 + kind,
                 "length": round(float(bone[1:].sum()), 3), "timeVisible": 0.0,
-                "tipPosition": _round(j[4]), "tool": False, "type": kind, "width": 18.0,
+                "tipPosition": _round(j[4], 2), "tool": False, "type": kind, "width": 18.0,
             })
     return {
         "currentFrameRate": 115.0, "devices": [], "gestures": [], "hands": hands,
