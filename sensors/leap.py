@@ -184,10 +184,11 @@ def frame_to_json(frame: LeapFrame) -> dict:
     """`LeapFrame` → the dict the service would send (with the fields we do not read)."""
     hands, pointables = [], []
     for hand in frame.hands:
+        palm = _round(hand.palm_position, 2)
         hands.append({
             "confidence": 1.0, "direction": _round(hand.direction), "id": hand.id,
-            "palmNormal": _round(hand.palm_normal), "palmPosition": _round(hand.palm_position, 2),
-            "palmVelocity": [0.0, 0.0, 0.0], "stabilizedPalmPosition": _round(hand.palm_position, 2),
+            "palmNormal": _round(hand.palm_normal), "palmPosition": palm,
+            "palmVelocity": [0.0, 0.0, 0.0], "stabilizedPalmPosition": palm,
             "timeVisible": 0.0, "type": hand.handedness,
         })
         for kind, finger in sorted(hand.fingers.items()):
