@@ -16,6 +16,8 @@ import numpy as np
 from textual.message import Message
 from textual.message_pump import MessagePump
 
+from console.frames import TextFrame, to_text
+from console.tui.widgets.frame_view import fit
 from scenarios.events import Figure, Recorder
 
 
@@ -30,7 +32,7 @@ class Batch:
     logs: list[str] = field(default_factory=list)
     progress: tuple[float, float, str] | None = None
     tables: dict[str, list[dict]] = field(default_factory=dict)
-    frames: dict[str, np.ndarray] = field(default_factory=dict)
+    frames: dict[str, tuple[np.ndarray, TextFrame | None]] = field(default_factory=dict)
     figures: dict[str, Figure] = field(default_factory=dict)
 
 
@@ -52,6 +54,9 @@ class TuiEvents(Recorder):
         self._lock = threading.Lock()
         self._batch = Batch()
         self._posted = False
+        # the frame pane's size in cells, set by the screen; frames are turned into text
+        # for it here, on the worker thread, so the UI thread only has to paint them
+        self.frame_cells: tuple[int, int] | None = None
 
     def _wake(self) -> None:
         if not self._posted:
@@ -78,9 +83,11 @@ class TuiEvents(Recorder):
 
     def frame(self, name: str, rgb: np.ndarray) -> None:
         rgb = np.array(rgb, dtype=np.uint8, copy=True)
+        cells = self.frame_cells
+        text = to_text(fit(rgb, *cells)) if cells else None
         with self._lock:
             self.frames[name] = rgb
-            self._batch.frames[name] = rgb
+            self._batch.frames[name] = (rgb, text)
             self._wake()
 
     def figure(self, name: str, figure: Figure) -> None:

@@ -7,6 +7,7 @@ worker writes a run directory (`console.tui.session.execute`), marked with its s
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +25,8 @@ from console.tui.session import Outcome, execute
 from console.tui.widgets.frame_view import FrameView
 from console.tui.widgets.results_tabs import ResultsTabs
 from scenarios import Scenario
+
+REFRESH_S = 0.05  # the live panes redraw at most 20 times a second
 
 
 class Finished(Message):
@@ -53,6 +56,7 @@ class RunScreen(Screen):
         self.events = TuiEvents(self)
         self.outcome: Outcome | None = None
         self._unsaved: list[tuple[str, Any]] = []  # save requests made before the run dir exists
+        self._last_drain, self._drain_scheduled = 0.0, False
 
     def compose(self) -> ComposeResult:
         yield Header()
@@ -90,6 +94,16 @@ class RunScreen(Screen):
 
     # -- live updates ----------------------------------------------------------------------
     def on_pending(self, _: Pending) -> None:
+        """Draw what arrived, at most every `REFRESH_S`: a flood of events costs no more."""
+        wait = self._last_drain + REFRESH_S - time.monotonic()
+        if wait <= 0:
+            self._drain()
+        elif not self._drain_scheduled:
+            self._drain_scheduled = True
+            self.set_timer(wait, self._drain)
+
+    def _drain(self) -> None:
+        self._last_drain, self._drain_scheduled = time.monotonic(), False
         batch = self.events.drain()
         if batch.logs:
             log = self.query_one(RichLog)
@@ -105,16 +119,19 @@ class RunScreen(Screen):
             tabs.show_table(name, rows)
         for name, figure in batch.figures.items():
             tabs.show_figure(name, figure)
-        for name, rgb in batch.frames.items():
-            self._show_frame(name, rgb)
+        for name, (rgb, text) in batch.frames.items():
+            self._show_frame(name, rgb, text)
 
-    def _show_frame(self, name: str, rgb) -> None:
+    def _show_frame(self, name: str, rgb, text=None) -> None:
         view = self.query_one(FrameView)
         view.remove_class("hidden")
-        view.show(name, rgb)
+        view.show(name, rgb, text)
+
+    def on_frame_view_resized(self, message: FrameView.Resized) -> None:
+        self.events.frame_cells = message.cells
 
     def on_finished(self, message: Finished) -> None:
-        self.on_pending(Pending())
+        self._drain()
         outcome = self.outcome = message.outcome
         result = outcome.result
         tabs = self.query_one(ResultsTabs)

@@ -9,16 +9,24 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+from textual.message import Message
 from textual.widgets import Static
 
 from console import frames
+from console.frames import TextFrame
+
+
+def fitted_size(shape: tuple[int, ...], columns: int, rows: int) -> tuple[int, int]:
+    """(width, height) in pixels of a frame of `shape` fitted into columns × 2·rows."""
+    h, w = shape[:2]
+    scale = min(columns / w, 2 * rows / h)
+    return max(1, int(w * scale)), max(2, int(h * scale) // 2 * 2)
 
 
 def fit(rgb: np.ndarray, columns: int, rows: int) -> np.ndarray:
     """`rgb` scaled to fit `columns` × `2·rows` pixels, aspect ratio kept."""
     h, w = rgb.shape[:2]
-    scale = min(columns / w, 2 * rows / h)
-    size = (max(1, int(w * scale)), max(2, int(h * scale) // 2 * 2))
+    size = fitted_size(rgb.shape, columns, rows)
     if size == (w, h):
         return rgb
     return cv2.resize(rgb, size, interpolation=cv2.INTER_AREA)
@@ -35,8 +43,20 @@ class FrameView(Static):
         self.rgb: np.ndarray | None = None
         self.name_shown = ""
 
-    def show(self, name: str, rgb: np.ndarray) -> None:
+    @property
+    def cells(self) -> tuple[int, int] | None:
+        """(columns, rows) available for a frame, None before layout."""
+        width, height = self.size
+        return (width, height) if width >= 2 and height >= 1 else None
+
+    def show(self, name: str, rgb: np.ndarray, text: TextFrame | None = None) -> None:
+        """Show `rgb`; `text` is it already fitted and converted (by the worker thread)."""
         self.rgb, self.name_shown = rgb, name
+        cells = self.cells
+        if text is not None and cells is not None and \
+                (text.width, 2 * text.height) == fitted_size(rgb.shape, *cells):
+            self.update(text)
+            return
         self._paint()
 
     def clear_frame(self) -> None:
@@ -45,8 +65,17 @@ class FrameView(Static):
 
     def on_resize(self) -> None:
         self._paint()
+        self.post_message(self.Resized(self.cells))
 
     def _paint(self) -> None:
-        if self.rgb is None or self.size.width < 2 or self.size.height < 1:
+        cells = self.cells
+        if self.rgb is None or cells is None:
             return
-        self.update(frames.to_text(fit(self.rgb, self.size.width, self.size.height)))
+        self.update(frames.to_text(fit(self.rgb, *cells)))
+
+    class Resized(Message):
+        """The pane's size changed: whoever prepares frames for it should follow."""
+
+        def __init__(self, cells: tuple[int, int] | None) -> None:
+            super().__init__()
+            self.cells = cells
