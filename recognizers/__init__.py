@@ -12,6 +12,9 @@ from common.registry import Registry
 REGISTRY: Registry[type] = Registry("recognizer")
 REGISTRY.register("nearest-mean", "recognizers.nearest_mean:NearestMeanClassifier")
 REGISTRY.register("1nn", "recognizers.nearest_mean:OneNearestNeighbour")
+REGISTRY.register("angle-knn", "recognizers.angle_knn:AngleKNN")
+REGISTRY.register("emg-cnn", "recognizers.emg_cnn:EmgCNN")
+REGISTRY.register("fusion-ensemble", "recognizers.fusion_ensemble:FusionEnsemble")
 
 
 def get(name: str) -> type:

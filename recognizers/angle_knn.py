@@ -1,9 +1,9 @@
 """k-NN on finger joint angles: the vision half of the AdaRL-MDF ensemble.
 
-scikit-learn's `KNeighborsClassifier` does the work; the estimator adds mean imputation
-(`SimpleImputer`) so an occluded finger's NaN angle does not crash prediction — it then
-votes with the training mean, which is exactly why k-NN alone degrades under occlusion
-and the ensemble falls back on sEMG instead.
+scikit-learn's `KNeighborsClassifier` does the work. Training angles must be complete
+(a NaN in `fit` is a `UserError`); at prediction a mean imputer (`SimpleImputer`) fills
+an occluded finger's NaN angle with the training mean, so k-NN still answers — which is
+exactly why k-NN alone degrades under occlusion and the ensemble falls back on sEMG.
 """
 
 from __future__ import annotations
@@ -26,14 +26,23 @@ class AngleKNN(ClassifierMixin, BaseEstimator):
 
     def fit(self, X: np.ndarray, y: np.ndarray) -> AngleKNN:
         X = np.asarray(X, dtype=float)
-        if X.ndim != 2 or np.isnan(X).all(axis=0).any():
-            raise UserError("k-NN needs 2-D angle features with every column seen at least once")
+        if X.ndim != 2 or not np.all(np.isfinite(X)):
+            raise UserError(f"k-NN training angles must be a finite 2-D array, got shape "
+                            f"{X.shape} with {int(np.sum(~np.isfinite(X)))} NaN/inf values")
         self.pipeline_ = make_pipeline(
             SimpleImputer(strategy="mean"), KNeighborsClassifier(self.n_neighbors))
         self.pipeline_.fit(X, y)
         self.classes_ = self.pipeline_.classes_
         self.n_features_in_ = X.shape[1]
         return self
+
+    @classmethod
+    def example_data(cls, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """Three hand shapes as 15 noisy joint angles (degrees), for the conformance check."""
+        rng = np.random.default_rng(seed)
+        shapes = rng.uniform(5.0, 100.0, (3, 15))
+        y = np.repeat(np.array(["rock", "paper", "scissors"]), 20)
+        return shapes[np.repeat(np.arange(3), 20)] + rng.normal(0.0, 3.0, (60, 15)), y
 
     def predict_proba(self, X: np.ndarray) -> np.ndarray:
         check_is_fitted(self)

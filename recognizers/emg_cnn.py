@@ -28,6 +28,16 @@ def _network(channels: int, width: int, classes: int) -> nn.Module:
     )
 
 
+def emg_example(seed: int, n: int = 20, size: int = 100) -> tuple[np.ndarray, np.ndarray]:
+    """`n` windows per class: white noise scaled by a class's per-channel amplitudes."""
+    rng = np.random.default_rng(seed)
+    patterns = rng.uniform(5.0, 60.0, (3, 8))
+    k = np.repeat(np.arange(3), n)
+    X = np.round(rng.normal(0.0, 1.0, (3 * n, 8, size)) * patterns[k][:, :, None])
+    labels = np.array(["rock", "paper", "scissors"])
+    return np.clip(X, -128, 127).reshape(3 * n, -1).astype(np.float32), labels[k]
+
+
 class EmgCNN(ClassifierMixin, BaseEstimator):
     """DCNN on sEMG windows; `scale` maps int8 counts to about unit range."""
 
@@ -89,6 +99,11 @@ class EmgCNN(ClassifierMixin, BaseEstimator):
                 opt.step()
         self.module_.eval()
         return self
+
+    @classmethod
+    def example_data(cls, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """Three activation patterns over 8 channels as noisy 8×100 windows, flattened."""
+        return emg_example(seed)
 
     def predict_proba(self, X: np.ndarray) -> np.ndarray:
         check_is_fitted(self)

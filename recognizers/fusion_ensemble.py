@@ -14,7 +14,7 @@ from sklearn.base import BaseEstimator, ClassifierMixin, clone
 from sklearn.utils.validation import check_is_fitted
 
 from recognizers.angle_knn import AngleKNN
-from recognizers.emg_cnn import EmgCNN
+from recognizers.emg_cnn import EmgCNN, emg_example
 from recognizers.rps_windows import WINDOW, split_fused
 
 
@@ -36,11 +36,18 @@ class FusionEnsemble(ClassifierMixin, BaseEstimator):
         return EmgCNN(width=self.cnn_width, epochs=self.cnn_epochs, lr=self.cnn_lr,
                       seed=self.seed)
 
+    @classmethod
+    def example_data(cls, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """Fused rows: the k-NN example's angles beside the DCNN example's EMG windows."""
+        angles, y = AngleKNN.example_data(seed)
+        emg, _ = emg_example(seed)  # same class order as the angles
+        return np.concatenate([angles, emg], axis=1).astype(np.float32), y
+
     def fit(self, X: np.ndarray, y: np.ndarray) -> FusionEnsemble:
+        """Fit both members; training windows must be fully tracked (no NaN angles)."""
         angles, emg = split_fused(X, self.window)
         y = np.asarray(y)
-        seen = ~np.isnan(angles).any(axis=1)
-        self.knn_ = AngleKNN(self.n_neighbors).fit(angles[seen], y[seen])
+        self.knn_ = AngleKNN(self.n_neighbors).fit(angles, y)
         self.dcnn_ = self.make_dcnn().fit(emg, y)
         self.classes_ = self.dcnn_.classes_
         return self
