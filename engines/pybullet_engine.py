@@ -23,16 +23,27 @@ VELOCITY_GAIN = 1.0
 SOLVER_ITERATIONS = 20
 
 
+class _DirectClient(BulletClient):
+    """A DIRECT-mode `BulletClient`. The stock one passes `options=""` to `connect`,
+    which makes PyBullet print `argv[0]=` on stdout — and `hri --json` promises stdout
+    holds exactly one JSON object."""
+
+    def __init__(self) -> None:
+        self._shapes = {}
+        self._pid = os.getpid()
+        self._client = pybullet.connect(pybullet.DIRECT)
+
+
 class PybulletEngine(EngineBase):
     name = "pybullet"
 
     def __init__(self) -> None:
         super().__init__()
-        self._client: BulletClient | None = None
+        self._client: _DirectClient | None = None
 
     def load(self, robot: Robot) -> None:
         self.close()
-        client = BulletClient(connection_mode=pybullet.DIRECT)
+        client = _DirectClient()
         client.setGravity(0.0, 0.0, -9.81)
         client.setTimeStep(TIMESTEP)
         # 20 solver iterations (default 50) track as well here, at 2-3x the speed

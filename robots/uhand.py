@@ -20,12 +20,14 @@ PALM = (0.15, 0.3, 0.75, 1.0)
 FINGER = (1.0, 0.8, 0.15, 1.0)
 THUMB = (1.0, 0.45, 0.1, 1.0)
 
-# (servo name, y offset across the palm, phalanx lengths)
+# (servo name, y offset across the palm, splay angle about x, phalanx lengths): the
+# fingers fan out a little, as a relaxed hand's do, so an extended index and middle
+# read as the V of scissors even in a small frame
 FINGERS = (
-    ("index", 0.03, (0.042, 0.028, 0.022)),
-    ("middle", 0.01, (0.046, 0.031, 0.024)),
-    ("ring", -0.01, (0.042, 0.028, 0.022)),
-    ("little", -0.03, (0.034, 0.023, 0.019)),
+    ("index", 0.03, -0.2, (0.042, 0.028, 0.022)),
+    ("middle", 0.01, 0.06, (0.046, 0.031, 0.024)),
+    ("ring", -0.01, 0.1, (0.042, 0.028, 0.022)),
+    ("little", -0.03, 0.2, (0.034, 0.023, 0.019)),
 )
 PIP_RATIO, DIP_RATIO = 1.1, 0.8
 
@@ -37,9 +39,10 @@ def build() -> Robot:
            box((0.03, 0.085, 0.1), PALM, (0.0, 0.0, 0.16)))
     couplings: dict[str, tuple[str, float]] = {}
     flex = (0.0, -1.0, 0.0)  # positive curls the fingertips toward +x (the palm side)
-    for name, y, lengths in FINGERS:
+    for name, y, splay, lengths in FINGERS:
         joints = b.finger("palm", name, (0.0, y, 0.21), lengths, 0.011, FINGER, flex,
-                          ("mcp", "pip", "dip"), (1.6, 1.8, 1.3), direction="+z")
+                          ("mcp", "pip", "dip"), (1.6, 1.8, 1.3), rpy=(splay, 0.0, 0.0),
+                          direction="+z")
         couplings[joints[1]] = (joints[0], PIP_RATIO)
         couplings[joints[2]] = (joints[0], DIP_RATIO)
     # thumb: base on the side of the palm, pointing out sideways and up
@@ -53,7 +56,7 @@ def build() -> Robot:
         links=b.links,
         joints=b.joints,
         cameras={
-            "front": Camera((0.0, 0.0, 0.18), 0.45, 205.0, -12.0),
+            "front": Camera((0.0, 0.0, 0.2), 0.4, 200.0, -15.0),
             "hand": Camera((0.0, 0.0, 0.22), 0.32, 195.0, -10.0),
             "side": Camera((0.0, 0.0, 0.17), 0.55, 270.0, -5.0),
         },

@@ -118,3 +118,10 @@ def test_malformed_toml_names_the_file(tmp_path, capsys):
     bad.write_text("width = [unclosed\n")
     assert main(["run", "robot-gallery", "--config", str(bad)]) == 2
     assert "bad.toml: not valid TOML" in capsys.readouterr().err
+
+
+def test_json_stdout_is_exactly_one_object_even_with_pybullet(tmp_path):
+    proc = run_cli("--json", "render", "--robot", "uhand", "--engine", "pybullet",
+                   "--out", str(tmp_path / "f.png"), "--width", "32", "--height", "24")
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(proc.stdout) == {"png": str(tmp_path / "f.png")}
