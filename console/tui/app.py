@@ -9,8 +9,10 @@ for them to stop before the app exits, so no worker outlives the UI.
 from __future__ import annotations
 
 import contextlib
+import importlib
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Protocol
 
 from textual.app import App, SystemCommand
 from textual.binding import Binding
@@ -23,7 +25,12 @@ from common.registry import Registry
 from common.settings import runs_dir as default_runs_dir
 from console.tui.catalog import Entry, describe
 from console.tui.screens.home import HomeScreen
-from scenarios import Events, Scenario
+from scenarios import Scenario
+
+
+class Cancellable(Protocol):
+    def cancel(self) -> None: ...
+
 
 
 class HriApp(App):
@@ -46,7 +53,8 @@ class HriApp(App):
         self.start_scenario = scenario
         self.runs_dir = Path(runs_dir) if runs_dir is not None else default_runs_dir()
         self.entries: dict[str, Entry] = {}
-        self.running: set[Events] = set()  # events of runs whose worker has not ended
+        # what a worker thread is serving (a run's events, the robot hand): `cancel()` each
+        self.running: set[Cancellable] = set()
 
     def on_mount(self) -> None:
         self.push_screen(HomeScreen())
@@ -82,20 +90,18 @@ class HriApp(App):
         self.push_screen(RunsScreen())
 
     def action_open_play(self) -> None:
-        from console.tui.screens.play import PlayScreen
-
-        self._push_guarded(PlayScreen)
+        self._push_guarded("console.tui.screens.play:PlayScreen")
 
     def action_open_teach(self) -> None:
-        from console.tui.screens.teach import TeachScreen
+        self._push_guarded("console.tui.screens.teach:TeachScreen")
 
-        self._push_guarded(TeachScreen)
-
-    def _push_guarded(self, make: type[Screen]) -> None:
+    def _push_guarded(self, target: str) -> None:
+        """Play and Teach import their scenario's modules: a missing one is a notice."""
+        module, name = target.split(":")
         try:
-            self.push_screen(make())
-        except UserError as exc:
-            self.notify(str(exc), severity="error", timeout=8)
+            self.push_screen(getattr(importlib.import_module(module), name)())
+        except (UserError, ImportError) as exc:
+            self.notify(f"cannot open: {exc}", severity="error", timeout=8)
 
     def action_home(self) -> None:
         while len(self.screen_stack) > 2 and getattr(self.screen, "can_leave", lambda: True)():
@@ -120,10 +126,12 @@ class HriApp(App):
     # -- quitting ------------------------------------------------------------------------
     async def action_quit(self) -> None:
         """Cancel every run, wait for its worker to stop, then exit."""
+        for screen in self.screen_stack:
+            getattr(screen, "before_quit", lambda: None)()
         if self.running:
-            self.notify("stopping the running scenario…", timeout=3)
-            for events in list(self.running):
-                events.cancel()
+            self.notify("stopping the running work…", timeout=3)
+            for work in list(self.running):
+                work.cancel()
         for worker in list(self.workers):
             # a failed run was already reported; all that matters here is that it stopped
             with contextlib.suppress(WorkerFailed, WorkerCancelled, WorkerError):

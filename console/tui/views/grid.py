@@ -87,7 +87,8 @@ def q_table_view(name: str, rows: list[dict]) -> TableView:
     for i, row in enumerate(rows):
         best = max(actions, key=lambda a: float(row[a]))
         state = fmt(row[label]) if label else str(i)
-        out.append([state, *(heat(float(row[a]), low, high, bold=(a == best)) for a in actions)])
+        out.append([state, *(heat(float(row[a]), low, high, f"{float(row[a]):.3f}",
+                                  bold=(a == best)) for a in actions)])
     return TableView(
         kind="q-table", title=name, columns=[label or "state", *actions], rows=out,
         caption=f"Q-values, states × actions; bold = greedy action; {fmt(low)} … {fmt(high)}",

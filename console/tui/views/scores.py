@@ -7,6 +7,8 @@ columns per reward ratio ("3:2:1", "3:1:0", "3:0:0") when the rows carry one.
 
 from __future__ import annotations
 
+import re
+
 from console.tui.views.base import TableView, column_names, find_key
 from console.tui.views.cells import as_percent, fmt, is_number, percent
 
@@ -38,7 +40,7 @@ def accuracy_time_view(name: str, rows: list[dict]) -> TableView:
         line = [fmt(row.get(label)) if label else ""]
         line.append(f"{percent(row.get(acc), scale)}%" if is_number(row.get(acc)) else "")
         line += [_seconds(row.get(train)), _seconds(row.get(test))]
-        line += [fmt(row.get(k)) for k in extra]
+        line += [_extra(k, row.get(k), scale) for k in extra]
         out.append(line)
     return TableView(
         kind="accuracy-time", title=name,
@@ -46,6 +48,15 @@ def accuracy_time_view(name: str, rows: list[dict]) -> TableView:
                  *extra],
         rows=out, caption="computational time in seconds",
     )
+
+
+def _extra(key: str, value: object, scale: bool) -> str:
+    """Further columns (e.g. the paper's own figures) in the same units as the main ones."""
+    if "acc" in key.lower() and is_number(value):
+        return f"{percent(value, scale)}%"
+    if key.lower().endswith("_s"):
+        return _seconds(value)
+    return fmt(value)
 
 
 def _seconds(value: object) -> str:
@@ -58,11 +69,36 @@ def _outcome_keys(keys: list[str]) -> tuple[str, str, str] | None:
     return (win, draw, lose) if win and draw and lose else None
 
 
+_WIDE = re.compile(r"^(?P<group>.+?)[ _.:-]+(?P<outcome>win|draw|lose|loss)$", re.IGNORECASE)
+
+
+def _long(rows: list[dict]) -> list[dict]:
+    """Wide rows (`"3:2:1 win": …` per ratio, as rps-match writes Table 3) → one row per
+    ratio with `ratio`, `win`, `draw`, `lose`; rows already long come back unchanged."""
+    keys = column_names(rows)
+    wide = {k: m for k in keys if (m := _WIDE.match(k))}
+    if not wide or _outcome_keys(keys):
+        return rows
+    groups = list(dict.fromkeys(m["group"] for m in wide.values()))
+    index = [k for k in keys if k not in wide]
+    out = []
+    for row in rows:
+        for g in groups:
+            long = {k: row.get(k) for k in index}
+            long["ratio"] = g
+            for key, m in wide.items():
+                if m["group"] == g:
+                    long[m["outcome"].lower()] = row.get(key)
+            out.append(long)
+    return out
+
+
 def is_win_draw_lose(name: str, rows: list[dict]) -> bool:
-    return _outcome_keys(column_names(rows)) is not None
+    return _outcome_keys(column_names(_long(rows))) is not None
 
 
 def win_draw_lose_view(name: str, rows: list[dict]) -> TableView:
+    rows = _long(rows)
     keys = column_names(rows)
     outcomes = _outcome_keys(keys)
     group = find_key(keys, *GROUP_KEYS)

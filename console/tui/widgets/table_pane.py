@@ -46,7 +46,7 @@ class TablePane(Vertical):
             # update cells in place: the cursor and scroll position survive live updates
             for r, line in enumerate(view.rows):
                 for c, cell in enumerate(line):
-                    table.update_cell_at((r, c), cell)
+                    table.update_cell_at((r, c), cell, update_width=True)
         else:
             table.clear(columns=True)
             table.add_columns(*view.columns)

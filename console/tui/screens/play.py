@@ -1,0 +1,218 @@
+"""Play (rps-match): press r, p or s; the uHand answers on screen; the Q-table learns live.
+
+The robot hand lives on its own worker thread (its GL context must stay on one thread);
+the screen sends it gestures and it posts back rendered frames. Leaving the screen writes
+a run directory (`rps-play`) with the rounds, the final Q-table and the saved frames.
+"""
+
+from __future__ import annotations
+
+import queue
+from typing import Any
+
+import numpy as np
+from rich.text import Text
+from textual.app import ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal, Vertical
+from textual.message import Message
+from textual.screen import Screen
+from textual.widgets import Footer, Header, Select, Static
+
+from console.tui.play_session import Game, PlayConfig
+from console.tui.widgets.frame_view import FrameView
+from console.tui.widgets.table_pane import TablePane
+from scenarios import Result
+from scenarios.rps_rl import METHODS
+
+RATIOS = ("3:2:1", "3:1:0", "3:0:0")
+ENGINES = ("mujoco", "pybullet")
+KEYS = {"r": "rock", "p": "paper", "s": "scissors"}
+
+
+class HandFrame(Message):
+    def __init__(self, gesture: str, rgb: np.ndarray | None, error: str = "") -> None:
+        super().__init__()
+        self.gesture, self.rgb, self.error = gesture, rgb, error
+
+
+class Hand:
+    """The robot hand's thread: renders each requested gesture; `cancel()` stops it."""
+
+    def __init__(self, screen: Screen, engine: str) -> None:
+        self.screen, self.engine = screen, engine
+        self.requests: queue.Queue[str | None] = queue.Queue()
+
+    def run(self) -> None:
+        from scenarios.rps_robot import RobotHand
+
+        try:
+            hand = RobotHand(self.engine)
+        except Exception as exc:
+            self.screen.post_message(HandFrame("", None, f"{type(exc).__name__}: {exc}"))
+            return
+        with hand:
+            self.screen.post_message(HandFrame("neutral", hand.show("neutral")))
+            while (gesture := self.requests.get()) is not None:
+                while not self.requests.empty():  # only the latest answer matters
+                    newer = self.requests.get()
+                    if newer is None:
+                        return
+                    gesture = newer
+                self.screen.post_message(HandFrame(gesture, hand.show(gesture)))
+
+    def show(self, gesture: str) -> None:
+        self.requests.put(gesture)
+
+    def cancel(self) -> None:
+        self.requests.put(None)
+
+
+class PlayScreen(Screen):
+    BINDINGS = [
+        Binding("r", "play('rock')", "Rock"),
+        Binding("p", "play('paper')", "Paper"),
+        Binding("s", "play('scissors')", "Scissors"),
+        Binding("n", "new_game", "New game"),
+        Binding("w", "save_frame", "Save PNG"),
+        Binding("escape", "app.back", "Back"),
+    ]
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.config = PlayConfig()
+        self.game = Game(self.config.ratio, self.config.method)
+        self.hand: Hand | None = None
+        self.saved: dict[str, np.ndarray] = {}
+        self.last_frame: np.ndarray | None = None  # kept here: on unmount the view is gone
+        self.finished: list[Result] = []  # games written when a new one starts or on leave
+
+    def compose(self) -> ComposeResult:
+        yield Header()
+        yield Static("Rock-paper-scissors against the uHand — press r, p or s",
+                     classes="heading")
+        with Horizontal(classes="bar"):
+            yield Select([(f"reward {r}", r) for r in RATIOS], value=self.config.ratio,
+                         allow_blank=False, id="ratio", compact=True)
+            yield Select([(m, m) for m in METHODS], value=self.config.method,
+                         allow_blank=False, id="method", compact=True)
+            yield Select([(e, e) for e in ENGINES], value=self.config.engine,
+                         allow_blank=False, id="engine", compact=True)
+        with Horizontal(id="play-main"):
+            with Vertical(id="play-left"):
+                yield Static("", id="score")
+                yield Static("", id="last-round")
+                yield TablePane("q_table", self.game.q_rows(), id="q-table")
+            yield FrameView("starting the robot hand…", id="hand-frame")
+        yield Footer()
+
+    def on_mount(self) -> None:
+        self._show_score()
+        self._start_hand()
+        self.set_focus(None)  # r/p/s go to the game, not to a Select's type-to-search
+
+    def _start_hand(self) -> None:
+        if self.hand is not None:
+            self.hand.cancel()
+            self.app.running.discard(self.hand)
+        self.hand = Hand(self, self.config.engine)
+        self.app.running.add(self.hand)
+        self.app.run_worker(self.hand.run, thread=True, group="hand", exit_on_error=False,
+                            name=f"hand {self.config.engine}")
+
+    def on_unmount(self) -> None:
+        self.before_quit()
+
+    def before_quit(self) -> None:
+        """Stop the hand's thread and write the games played (also when the app quits)."""
+        if self.hand is not None:
+            self.hand.cancel()
+            self.app.running.discard(self.hand)
+            self.hand = None
+        self._keep_game()
+        self.game.rounds = []
+        self._write_runs()
+
+    # -- the game ----------------------------------------------------------------------
+    def action_play(self, gesture: str) -> None:
+        played = self.game.play(gesture)
+        you = {"win": "you lose", "draw": "draw", "lose": "you win"}[played.outcome]
+        self.query_one("#last-round", Static).update(
+            Text(f"#{len(self.game.rounds)} you {played.human} · robot {played.robot} → {you}",
+                 style="bold"))
+        self.query_one("#q-table", TablePane).show("q_table", self.game.q_rows())
+        self._show_score()
+        if self.hand is not None:
+            self.hand.show(played.robot)
+
+    def _show_score(self) -> None:
+        score = self.game.score()
+        self.query_one("#score", Static).update(Text(
+            f"You {score['you']}   Draw {score['draw']}   Robot {score['robot']}",
+            style="bold"))
+
+    def on_hand_frame(self, message: HandFrame) -> None:
+        view = self.query_one("#hand-frame", FrameView)
+        if message.error:
+            view.update(Text(f"no robot hand: {message.error}", style="red"))
+            self.notify(f"robot hand unavailable: {message.error}", severity="error")
+        else:
+            self.last_frame = message.rgb
+            view.show(message.gesture, message.rgb)
+
+    def on_select_changed(self, event: Select.Changed) -> None:
+        values = {"ratio": self.config.ratio, "method": self.config.method,
+                  "engine": self.config.engine, event.select.id: event.value}
+        if values == {"ratio": self.config.ratio, "method": self.config.method,
+                      "engine": self.config.engine}:
+            return
+        engine_changed = values["engine"] != self.config.engine
+        self.config = PlayConfig(values["ratio"], values["method"], values["engine"])
+        self.action_new_game()
+        if engine_changed:
+            self._start_hand()
+        self.set_focus(None)
+
+    def action_new_game(self) -> None:
+        self._keep_game()
+        self.game = Game(self.config.ratio, self.config.method)
+        self.query_one("#q-table", TablePane).show("q_table", self.game.q_rows())
+        self.query_one("#last-round", Static).update("")
+        self._show_score()
+
+    def action_save_frame(self) -> None:
+        view = self.query_one("#hand-frame", FrameView)
+        if view.rgb is None:
+            self.notify("no frame to save yet", timeout=3)
+            return
+        self.saved[f"saved-{len(self.saved) + 1:02d}-{view.name_shown}"] = view.rgb
+        self.notify("kept: written to frames/ in this game's run directory when you leave",
+                    timeout=4)
+
+    # -- run directory -------------------------------------------------------------------
+    def _keep_game(self) -> None:
+        if not self.game.rounds:
+            return
+        n = len(self.game.rounds)
+        counts = {o: sum(r.outcome == o for r in self.game.rounds) for o in
+                  ("win", "draw", "lose")}
+        frames: dict[str, Any] = dict(self.saved)
+        if self.last_frame is not None:
+            frames["last"] = self.last_frame
+        self.finished.append(Result(
+            "rps-play", self.config,
+            metrics={f"robot.{k}": v / n for k, v in counts.items()},
+            tables={"rounds": self.game.round_rows(), "q_table": self.game.q_rows()},
+            frames=frames))
+        self.saved = {}
+
+    def _write_runs(self) -> None:
+        from console.rundir import write_run
+
+        for result in self.finished:
+            try:
+                path = write_run(result, self.app.runs_dir)
+                self.app.notify(f"game written to {path}", timeout=4)
+            except OSError as exc:
+                self.app.notify(f"could not write the game: {exc}", severity="error")
+        self.finished = []
