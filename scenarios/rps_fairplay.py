@@ -7,6 +7,11 @@ cycling, copy, win-stay/lose-shift) the history determines the opponent's next g
 so the greedy answer wins almost always; against a uniformly random one nothing can be
 learnt and every outcome stays near ⅓. The league counts outcomes over all rounds,
 learning included.
+
+γ = 0 by default: the state already holds the history, so the immediate reward is the
+whole signal; with γ > 0 a draw's bootstrapped future makes its Q positive, and greedy
+play can then settle on drawing before the untried winning answer is found (it did,
+against the constant opponent, for some seeds).
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ class FairPlaySettings:
     rounds: int = 2000
     memory: int = 1
     alpha: float = 0.2
-    gamma: float = 0.3
+    gamma: float = 0.0
     epsilon: float = 0.2
     epsilon_min: float = 0.02
     epsilon_decay: float = 0.995
