@@ -26,7 +26,8 @@ def test_uniform_random_cannot_be_exploited():
 
 
 def test_env_passes_gymnasium_checker_and_is_registered():
-    check_env(RPSMatchEnv("human-like", rounds=20, memory=2))
+    check_env(gymnasium.make("hri/RPSMatch-v0", opponent="human-like", rounds=20,
+                             memory=2).unwrapped)
     env = gymnasium.make("hri/RPSMatch-v0", opponent="cycling", rounds=5)
     obs, _ = env.reset(seed=3)
     assert obs.tolist() == [0, 0]

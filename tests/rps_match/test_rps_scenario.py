@@ -1,0 +1,106 @@
+"""End to end: the scenario's metrics and tables, the robot's frames, `hri data rps`."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+import scenarios
+from common.errors import UserError
+from console.cli import main
+from scenarios.events import Recorder
+from scenarios.rps_robot import RobotHand
+from sensors.leap import read_leap
+from sensors.myo import read_myo_csv
+
+torch.set_num_threads(1)
+SMALL = {"seconds": 8.0, "cnn_epochs": 6, "rl_epochs": (1000, 5000), "league_rounds": 400,
+         "robot_rounds": 2, "frame_size": 96}
+
+
+def _metric_names(config) -> set[str]:
+    names = {"knn.accuracy", "dcnn.accuracy", "ensemble.accuracy", "dcnn.accuracy.interfered",
+             "dcnn.accuracy.updated", "ensemble.accuracy.occluded"}
+    for method in ("qlearning", "sarsa"):
+        for ratio in ("3-2-1", "3-1-0", "3-0-0"):
+            names |= {f"rl.{method}.{ratio}.{k}" for k in ("win", "draw", "lose")}
+    names |= {f"league.{o}.win" for o in ("uniform", "constant", "cycling", "copy",
+                                          "win-stay-lose-shift", "frequency", "human-like")}
+    return names
+
+
+@pytest.mark.slow
+def test_scenario_runs_and_reports_every_metric():
+    scenario = scenarios.get("rps-match")
+    config = scenario.make_config("quick", overrides=SMALL)
+    events = Recorder()
+    result = scenario.run(config, events)
+    assert _metric_names(config) <= set(result.metrics)
+    assert all(0.0 <= result.metrics[k] <= 1.0 for k in _metric_names(config))
+    assert result.metrics["rl.qlearning.3-0-0.win"] == 1.0
+    assert result.metrics["rl.sarsa.3-1-0.lose"] == 0.0
+    for name in ("table1", "table2", "table3", "interference", "occlusion", "league",
+                 "qtable.qlearning.3-2-1", "qtable.sarsa.3-0-0", "robot_rounds"):
+        assert result.tables[name], name
+    assert [r["state"] for r in result.tables["qtable.sarsa.3-1-0"]] == ["rock", "paper",
+                                                                           "scissors"]
+    assert "qtable.qlearning.3-2-1" in events.tables  # shown live during training
+    assert set(result.figures) == {"fig8_qlearning_q_values", "fig9_sarsa_q_values"}
+    assert len(result.frames) == 2
+    for row in result.tables["robot_rounds"]:
+        assert f"round{row['round']:02d}-{row['human']}-vs-{row['robot']}" in result.frames
+    assert events.progress_calls[-1][0] == events.progress_calls[-1][1]
+
+
+@pytest.mark.slow
+@pytest.mark.data
+def test_roshambo_metrics(data_dir):
+    scenario = scenarios.get("rps-match")
+    config = scenario.make_config("quick", overrides={
+        **SMALL, "emg_dataset": "roshambo", "data_dir": str(data_dir), "cnn_epochs": 8,
+        "robot_rounds": 0})
+    result = scenario.run(config, Recorder())
+    assert len(result.tables["roshambo_loso"]) == 5
+    assert 0.45 < result.metrics["roshambo.dcnn.loso_accuracy"] <= 1.0  # well above chance
+    assert (result.metrics["roshambo.dcnn.accuracy.updated"]
+            > result.metrics["roshambo.dcnn.accuracy.interfered"] + 0.2)
+
+
+def test_roshambo_without_a_data_folder_is_a_user_error(monkeypatch, tmp_path):
+    monkeypatch.delenv("HRI_DATA_DIR", raising=False)
+    scenario = scenarios.get("rps-match")
+    config = scenario.make_config(overrides={"emg_dataset": "roshambo"})
+    with pytest.raises(UserError, match="data folder"):
+        scenario.run(config, Recorder())
+    with pytest.raises(UserError, match="emg_dataset"):
+        scenario.make_config(overrides={"emg_dataset": "kinect"})
+    with pytest.raises(UserError, match="win:draw:lose"):
+        scenario.make_config(overrides={"rl_ratios": "3-1-0"})
+
+
+def _finger_pixels(rgb: np.ndarray) -> int:
+    """Yellow finger pixels above the palm (the upper 40 % of the frame)."""
+    top = rgb[: int(0.4 * len(rgb))].astype(int)
+    return int(np.sum((top[..., 0] > 150) & (top[..., 1] > 110) & (top[..., 2] < 90)))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("engine", ["mujoco", "pybullet"])
+def test_uhand_shows_the_chosen_gesture(engine):
+    with RobotHand(engine, size=120) as hand:
+        pixels = {g: _finger_pixels(hand.show(g)) for g in ("rock", "scissors", "paper")}
+    assert pixels["rock"] < pixels["scissors"] < pixels["paper"]
+
+
+def test_hri_data_rps_writes_readable_real_formats(tmp_path, capsys):
+    code = main(["data", "rps", "--subjects", "2", "--seconds", "0.5", "--seed", "1",
+                 "--out", str(tmp_path)])
+    assert code == 0
+    for gesture in ("rock", "paper", "scissors"):
+        frames = read_leap(tmp_path / "subject02" / f"{gesture}.leap.jsonl")
+        myo = read_myo_csv(tmp_path / "subject02" / f"{gesture}.myo.csv")
+        assert len(myo.emg) == 100 and 40 < len(frames) <= 57
+    assert (tmp_path / "subjects.json").exists()
+    assert main(["data", "rps", "--subjects", "0", "--out", str(tmp_path)]) == 2
+    assert "--subjects must be at least 1" in capsys.readouterr().err
