@@ -46,6 +46,7 @@ class RunScreen(Screen):
         Binding("f", "toggle_frame", "Frame pane"),
         Binding("]", "tab(1)", "Next tab"),
         Binding("[", "tab(-1)", "Prev tab", show=False),
+        Binding("g", "pick_tab", "Go to tab"),
         Binding("escape", "app.back", "Back"),
     ]
 
@@ -165,6 +166,9 @@ class RunScreen(Screen):
 
     def action_tab(self, step: int) -> None:
         self.query_one(ResultsTabs).cycle(step)
+
+    def action_pick_tab(self) -> None:
+        self.query_one(ResultsTabs).pick()
 
     def action_toggle_frame(self) -> None:
         self.query_one(FrameView).toggle_class("hidden")

@@ -23,6 +23,7 @@ class RunDetailScreen(Screen):
     BINDINGS = [
         Binding("]", "tab(1)", "Next tab"),
         Binding("[", "tab(-1)", "Prev tab", show=False),
+        Binding("g", "pick_tab", "Go to tab"),
         Binding("escape", "app.back", "Back"),
     ]
 
@@ -65,3 +66,6 @@ class RunDetailScreen(Screen):
 
     def action_tab(self, step: int) -> None:
         self.query_one(ResultsTabs).cycle(step)
+
+    def action_pick_tab(self) -> None:
+        self.query_one(ResultsTabs).pick()

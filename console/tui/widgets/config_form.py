@@ -34,8 +34,17 @@ def as_text(value: Any) -> str:
 
 
 def type_label(cls: type, name: str) -> str:
+    """What to type, in words: `int`, `float or blank`, `list`, `choice`."""
     hint = typing.get_type_hints(cls)[name]
-    return getattr(hint, "__name__", None) or str(hint).replace("typing.", "")
+    args = typing.get_args(hint)
+    blank = ""
+    if type(None) in args:
+        hint, blank = next(a for a in args if a is not type(None)), " or blank"
+    if field_choices(cls, name) is not None:
+        return "choice" + blank
+    if typing.get_origin(hint) is tuple:
+        return "list" + blank
+    return getattr(hint, "__name__", str(hint)) + blank
 
 
 def _on_off(value: object) -> str:

@@ -48,6 +48,19 @@ class ResultsTabs(TabbedContent):
             index = ids.index(self.active) if self.active in ids else 0
             self.active = ids[(index + step) % len(ids)]
 
+    def pick(self) -> None:
+        """Open the tab picker; the chosen tab becomes active."""
+        from console.tui.widgets.tab_picker import TabPicker
+
+        tabs = [(pane.id, str(self.get_tab(pane.id).label)) for pane in self.query(TabPane)
+                if pane.id]
+
+        def chosen(tab_id: str | None) -> None:
+            if tab_id:
+                self.active = tab_id
+
+        self.app.push_screen(TabPicker(tabs), chosen)
+
     def focus_table(self, name: str) -> None:
         """Show the tab of table `name` (once it is mounted)."""
         pane = self._tables.get(name)
