@@ -1,0 +1,51 @@
+"""Play (rps-match): r/p/s rounds against the rendered uHand, live Q-table, a run per game."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+from conftest import wait_until
+
+from console.tui.screens.play import PlayScreen
+
+
+async def open_play(app, pilot) -> PlayScreen:
+    app.action_open_play()
+    await pilot.pause()
+    screen = app.screen
+    assert isinstance(screen, PlayScreen)
+    await wait_until(pilot, lambda: screen.last_frame is not None, timeout=60)
+    return screen
+
+
+async def test_rounds_update_score_q_table_and_the_hand_frame(app, runs_dir):
+    async with app.run_test(size=(80, 24)) as pilot:
+        screen = await open_play(app, pilot)
+        start_q = screen.game.q.copy()
+        neutral = screen.last_frame
+        await pilot.press("r", "p", "s", "r")
+        await wait_until(pilot, lambda: screen.query_one("#hand-frame").name_shown
+                         == screen.game.rounds[-1].robot)
+        assert sum(screen.game.score().values()) == 4
+        assert not np.array_equal(screen.game.q, start_q)  # the robot learnt from you
+        shown = [str(c) for c in screen.query_one("#q-table").view.rows[0]]
+        assert shown[0] == "rock"
+        assert not np.array_equal(screen.last_frame, neutral)  # the hand moved
+        await pilot.press("w", "escape")
+        await pilot.pause()
+    (run_dir,) = runs_dir.iterdir()
+    data = json.loads((run_dir / "results.json").read_text())
+    assert data["scenario"] == "rps-play" and len(data["tables"]["rounds"]) == 4
+    assert {p.name for p in (run_dir / "frames").iterdir()} >= {"last.png"}
+    assert any(p.name.startswith("saved-01") for p in (run_dir / "frames").iterdir())
+
+
+async def test_q_on_play_stops_the_hand_thread_and_keeps_the_game(app, runs_dir):
+    async with app.run_test(size=(80, 24)) as pilot:
+        await open_play(app, pilot)
+        await pilot.press("s", "q")
+        await pilot.pause()
+    assert not app.running
+    (run_dir,) = runs_dir.iterdir()
+    assert json.loads((run_dir / "results.json").read_text())["tables"]["rounds"]
