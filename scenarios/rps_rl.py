@@ -16,8 +16,9 @@ updating"). An action with Q = 0 is never drawn, so it is never updated and stay
 all start equal (⅓ each) and drift towards Q* = r + γV*, V* = 3/(1−γ); with a small step
 size this takes thousands of epochs, as the paper's 25 % → 43 % wins do. The limits are
 (3+γV*) : (2+γV*) : (1+γV*) for 3:2:1 and (3+γV*) : (1+γV*) : 0 for 3:1:0 — with γ = 0.5,
-40 : 33 : 27 and 60 : 40 : 0, the paper's numbers, so its Table 3 looks like γ = 0.5
-even though its caption says 0.1. ε-greedy, greedy and softmax are offered as well.
+40 : 33 : 27 and 60 : 40 : 0, close to the paper's 5000-epoch rows, although its caption
+says γ = 0.1 (limits 48 : 33 : 19 and 71 : 29 : 0). ε-greedy, greedy and softmax are
+offered as well.
 """
 
 from __future__ import annotations
