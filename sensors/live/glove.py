@@ -1,0 +1,139 @@
+"""Axis Neuron's real-time BVH broadcast (Perception Neuron glove/suit) as a live source.
+
+Axis Neuron (Settings → Broadcasting → BVH, "string" format) sends one motion frame as a
+line of space-separated floats — exactly a row of a BVH file's MOTION block, in the
+header's channel order — prefixed by the avatar's index and name and ended by `||`:
+
+    0 Avatar00 0.00 90.00 0.00 1.23 ... -4.56 ||
+
+over TCP (it listens, default port 7001) or UDP (it sends datagrams to a port the client
+binds). The stream carries no hierarchy, so frames are rebuilt against a skeleton: the
+header of a BVH file (`?skeleton=FILE.bvh` in the address, or `skeleton=`), or else the
+Perception Neuron skeleton of `sensors.neuron` when the value count matches it (180
+without displacement, 354 with). Collected rows become a `BvhMotion`, the type
+`sensors.bvh.read_bvh` returns, so a live demo and a recorded one go down the same path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sensors.bvh import BvhJoint, BvhMotion, read_bvh
+from sensors.live.address import LiveAddress
+from sensors.live.client import Sample, StreamClient
+from sensors.live.transports import Connection, TcpTextConnection, UdpTextConnection
+from sensors.neuron import neuron_skeleton
+
+DELIMITERS = rb"\|\||\r?\n"
+DEFAULT_AVATAR = "Avatar00"
+
+
+@dataclass(frozen=True)
+class GloveSkeleton:
+    """The hierarchy live frames are rebuilt against, and its nominal frame time."""
+
+    joints: list[BvhJoint]
+    frame_time: float
+    source: str
+
+    @property
+    def width(self) -> int:
+        return sum(len(j.channels) for j in self.joints)
+
+
+def skeleton_from_bvh(path: str | Path) -> GloveSkeleton:
+    """The hierarchy and frame time of a BVH file (its motion is not used)."""
+    motion = read_bvh(path)
+    return GloveSkeleton(motion.joints, motion.frame_time, str(path))
+
+
+def neuron_for_width(width: int, frame_time: float = 1 / 60) -> GloveSkeleton | None:
+    """The Perception Neuron skeleton whose channel count is `width`, if one is."""
+    for displacement in (False, True):
+        joints = neuron_skeleton(displacement=displacement)
+        if sum(len(j.channels) for j in joints) == width:
+            return GloveSkeleton(joints, frame_time, "Perception Neuron skeleton")
+    return None
+
+
+def _is_number(token: str) -> bool:
+    try:
+        float(token)
+    except ValueError:
+        return False
+    return True
+
+
+def split_prefix(text: str) -> tuple[int | None, list[str]]:
+    """(avatar index or None, value tokens) of one frame; the prefix is optional."""
+    tokens = text.split()
+    if len(tokens) >= 2 and tokens[0].isdigit() and not _is_number(tokens[1]):
+        return int(tokens[0]), tokens[2:]
+    if tokens and not _is_number(tokens[0]):
+        return None, tokens[1:]
+    return None, tokens
+
+
+def parse_axis_frame(text: str, width: int) -> np.ndarray:
+    """The channel values of one frame (prefix stripped); `ValueError` if malformed."""
+    _, tokens = split_prefix(text)
+    if len(tokens) != width:
+        raise ValueError(f"expected {width} values, got {len(tokens)}")
+    values = np.array([float(t) for t in tokens])
+    if not np.isfinite(values).all():
+        raise ValueError("NaN or infinite value")
+    return values
+
+
+def format_axis_frame(values: np.ndarray, avatar: int | None = 0,
+                      name: str = DEFAULT_AVATAR) -> str:
+    """One frame as Axis Neuron writes it (6 decimals, like `sensors.bvh.format_bvh`)."""
+    body = " ".join(f"{v:.6f}" for v in values)
+    prefix = "" if avatar is None else f"{avatar} {name} "
+    return f"{prefix}{body} ||\n"
+
+
+class GloveClient(StreamClient[np.ndarray]):
+    """Rows of BVH channel values from Axis Neuron, TCP or UDP (`live:glove+udp://…`)."""
+
+    def __init__(self, address: LiveAddress, skeleton: GloveSkeleton | None = None,
+                 **kwargs: Any) -> None:
+        kwargs.setdefault("capacity", 2048)
+        super().__init__(address, **kwargs)
+        if skeleton is None and "skeleton" in address.options:
+            skeleton = skeleton_from_bvh(address.options["skeleton"])
+        self.skeleton = skeleton
+        avatar = address.options.get("avatar")
+        self.avatar = int(avatar) if avatar and avatar.isdigit() else None
+        if address.transport == "udp":
+            self.drop_after = None  # nothing to reconnect: keep the port bound
+
+    def _open(self) -> Connection:
+        a = self.address
+        if a.transport == "udp":
+            return UdpTextConnection(a.host, a.port, DELIMITERS)
+        return TcpTextConnection(a.host, a.port, DELIMITERS)
+
+    def _parse(self, message: object) -> np.ndarray | None:
+        text = message.decode("ascii") if isinstance(message, bytes) else str(message)
+        index, tokens = split_prefix(text)
+        if self.avatar is not None and index is not None and index != self.avatar:
+            return None
+        if self.skeleton is None:
+            self.skeleton = neuron_for_width(len(tokens))
+            if self.skeleton is None:
+                raise ValueError(f"{len(tokens)} values fit no Perception Neuron skeleton "
+                                 "(180 or 354); give the BVH header with ?skeleton=FILE.bvh")
+        return parse_axis_frame(text, self.skeleton.width)
+
+    def to_motion(self, samples: list[Sample[np.ndarray]]) -> BvhMotion:
+        """The collected rows as a `BvhMotion` against this client's skeleton."""
+        if self.skeleton is None or not samples:
+            raise ValueError(f"{self.address}: no glove frames were received")
+        values = np.stack([s.value for s in samples])
+        return BvhMotion(self.skeleton.joints, self.skeleton.frame_time, values,
+                         str(self.address))

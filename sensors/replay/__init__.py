@@ -1,0 +1,1 @@
+"""Replay servers: recordings streamed over the devices' own protocols, for tests and demos."""
