@@ -37,6 +37,7 @@ class Performer:
     flex_gain: tuple[float, float, float]    # thumb, index, middle calibration
     flex_offset: tuple[float, float, float]
     mount_deg: tuple[float, float, float]    # hand sensor mounting error (rotation vector)
+    sloppiness: float       # how much one take differs from the next (location, palm, fingers)
 
     @property
     def arm_cm(self) -> float:
@@ -50,23 +51,25 @@ def make_performers(count: int, rng: np.random.Generator, variability: float = 1
     out = []
     for i in range(count):
         def spread(lo: float, hi: float, mid: float) -> float:
-            return float(mid + v * (rng.uniform(lo, hi) - mid))
+            # a range widened (v > 1) or narrowed around `mid`; never below 0.3 × lo
+            return float(max(mid + v * (rng.uniform(lo, hi) - mid), 0.3 * lo))
 
         out.append(Performer(
             ident=f"P{i + 1:02d}",
-            height_cm=spread(152, 194, 172),
-            speed=spread(0.75, 1.35, 1.0),
-            amplitude=spread(0.6, 1.4, 1.0),
-            space_offset=tuple(float(x) for x in v * rng.normal(0, 0.06, 3)),
-            warp=spread(0.05, 0.3, 0.15),
-            tremor_cm=spread(0.05, 0.6, 0.3),
+            height_cm=spread(150, 195, 172),
+            speed=spread(0.7, 1.4, 1.0),
+            amplitude=spread(0.5, 1.5, 1.0),
+            space_offset=tuple(float(x) for x in v * rng.normal(0, 0.1, 3)),
+            warp=spread(0.1, 0.5, 0.3),
+            tremor_cm=spread(0.05, 0.8, 0.4),
             tremor_hz=float(rng.uniform(7, 12)),
-            noise_deg=spread(0.3, 2.5, 1.0),
-            flex_noise=spread(0.01, 0.05, 0.03),
-            drift_cm_per_s=spread(0.2, 2.0, 1.0),
-            flex_gain=tuple(float(x) for x in 1 + v * rng.uniform(-0.3, 0.15, 3)),
-            flex_offset=tuple(float(x) for x in v * rng.uniform(0, 0.15, 3)),
-            mount_deg=tuple(float(x) for x in v * rng.normal(0, 8, 3)),
+            noise_deg=spread(0.5, 4.0, 2.0),
+            flex_noise=spread(0.02, 0.08, 0.05),
+            drift_cm_per_s=spread(0.3, 3.0, 1.5),
+            flex_gain=tuple(float(x) for x in 1 + v * rng.uniform(-0.5, 0.25, 3)),
+            flex_offset=tuple(float(x) for x in v * rng.uniform(0, 0.25, 3)),
+            mount_deg=tuple(float(x) for x in v * rng.normal(0, 15, 3)),
+            sloppiness=spread(1.0, 3.0, 2.0),
         ))
     return out
 
@@ -92,8 +95,9 @@ def perform(p: Performer, s: Sign, fps: float, rng: np.random.Generator,
     n = max(round(duration * abort_at * fps), 4)
     u = time_warp(n, p.warp, rng) * abort_at
     location, rotation, flexion = sign_trajectory(s, u, p.amplitude * rng.uniform(0.9, 1.1))
-    location = location + np.asarray(p.space_offset) + rng.normal(0, 0.025, 3)
-    wobble = Rotation.from_rotvec(np.deg2rad(rng.normal(0, 6, 3)))
+    k = p.sloppiness
+    location = location + np.asarray(p.space_offset) + rng.normal(0, 0.03 * k, 3)
+    wobble = Rotation.from_rotvec(np.deg2rad(rng.normal(0, 7 * k, 3)))
     rotation = wobble * rotation
-    flexion = np.clip(flexion + rng.normal(0, 0.04, 5), 0, 1)
+    flexion = np.clip(flexion + rng.normal(0, 0.06 * k, 5), 0, 1)
     return location * p.arm_cm, rotation, flexion

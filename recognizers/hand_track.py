@@ -59,17 +59,27 @@ class HandTrack:
         return HandTrack(self.series[start:end], self.fps, self.handedness)
 
 
-def continuous_quaternions(q: np.ndarray) -> np.ndarray:
-    """Flip signs so consecutive quaternions agree (dot ≥ 0) and the first has w ≥ 0."""
+#: hand rotation (body frame) the hemisphere of every demonstration is chosen against:
+#: fingers forward-up, palm facing left — within 130° of every palm orientation signed
+_H = 0.5**0.5
+PALM_REFERENCE = Rotation.from_matrix(np.array([[_H, -_H, 0.0], [0.0, 0.0, -1.0],
+                                                [_H, _H, 0.0]])).as_quat()
+
+
+def continuous_quaternions(q: np.ndarray, reference: np.ndarray = PALM_REFERENCE
+                           ) -> np.ndarray:
+    """Pick, for every frame, the sign of q that lies in the hemisphere of `reference`.
+
+    q and −q are the same rotation. Flipping only for continuity between frames leaves one
+    sign free per demonstration, and after a large turn (rest → sign) the same palm
+    orientation ends up as opposite numbers in different demonstrations. A fixed reference
+    within 130° of every orientation the hands take gives one answer everywhere, and the
+    series stays continuous because it never crosses the 180° boundary.
+    """
     q = np.array(q, dtype=float)
     if len(q) == 0:
         return q
-    if q[0, 3] < 0:
-        q[0] = -q[0]
-    dots = np.einsum("ij,ij->i", q[1:], q[:-1])
-    flips = np.cumprod(np.where(dots < 0, -1.0, 1.0))
-    q[1:] *= flips[:, None]
-    return q
+    return np.where((q @ np.asarray(reference, float) < 0)[:, None], -q, q)
 
 
 def track_from_bvh(motion: BvhMotion) -> HandTrack:
@@ -98,11 +108,21 @@ def track_from_bvh(motion: BvhMotion) -> HandTrack:
                      1.0 / motion.frame_time)
 
 
-def track_from_auslan(rec: AuslanRecording, hand: str = "right") -> HandTrack:
-    """Auslan glove → the same channels: tracker position (metres, not height-normalised:
-    one signer), roll/pitch/yaw as a quaternion, the five bends as flexions."""
+def auslan_rotation(rec: AuslanRecording, hand: str = "right") -> Rotation:
     side = rec.right if hand == "right" else rec.left
-    quaternion = continuous_quaternions(Rotation.from_euler(
-        "ZYX", side.yaw_pitch_roll, degrees=False).as_quat())
+    return Rotation.from_euler("ZYX", side.yaw_pitch_roll, degrees=False)
+
+
+def track_from_auslan(rec: AuslanRecording, hand: str = "right",
+                      reference: np.ndarray | None = None) -> HandTrack:
+    """Auslan glove → the same channels: tracker position (metres, not height-normalised:
+    one signer), roll/pitch/yaw as a quaternion, the five bends as flexions.
+
+    The tracker's axes are not the body frame, so the quaternion hemisphere is fixed
+    against `reference` (pass the data set's mean rotation; identity if None).
+    """
+    side = rec.right if hand == "right" else rec.left
+    ref = np.array([0.0, 0, 0, 1]) if reference is None else reference
+    quaternion = continuous_quaternions(auslan_rotation(rec, hand).as_quat(), ref)
     return HandTrack(np.concatenate([side.position, quaternion, side.bends], axis=1),
                      rec.fps, hand)

@@ -1,0 +1,226 @@
+"""The paper's one-shot embedder: a CNN trained with a cosine triplet loss on state images.
+
+Training as in §2.3.4: SGD without momentum (lr 0.001), batch 128 triplets, the learning
+rate × 0.2 after 4 epochs without a better validation loss, early stopping after 10, the
+best epoch's weights kept; the negative of each triplet is the image of another class
+nearest to the anchor under the current network (searched among `negative_pool` random
+candidates; 0 searches all). An epoch uses every training image `anchor_repeats` times as
+an anchor. Same seed and thread count → the same weights, bit for bit.
+
+`transform` gives 512-d embeddings; `predict` is 1-NN by d(x, y) against the fitted data,
+so a sign taught once is recognised by comparing embeddings.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import torch
+from safetensors.torch import load_file, save_file
+from sklearn.base import BaseEstimator, ClassifierMixin
+from sklearn.model_selection import train_test_split
+
+from common.errors import UserError
+from recognizers.embedding_net import StateImageNet, triplet_loss
+from recognizers.metrics import cosine_distances
+from recognizers.state_image import COLUMNS, ROWS
+
+
+def as_images(X: np.ndarray) -> np.ndarray:
+    """Accept (n, 12, 50) or flattened (n, 600) state images; return (n, 12, 50) float32."""
+    X = np.asarray(X, dtype=np.float32)
+    if X.ndim == 2 and X.shape[1] == ROWS * COLUMNS:
+        X = X.reshape(len(X), ROWS, COLUMNS)
+    if X.ndim != 3 or X.shape[1:] != (ROWS, COLUMNS):
+        raise UserError(f"expected state images of shape (n, {ROWS}, {COLUMNS}), got {X.shape}")
+    if not np.isfinite(X).all():
+        raise UserError("state images contain NaN or infinite values")
+    return X
+
+
+class TripletCNN(ClassifierMixin, BaseEstimator):
+    """Siamese / triplet CNN embedder with a 1-NN decision on top (scikit-learn API)."""
+
+    def __init__(self, width: int = 32, embedding_dim: int = 512, margin: float = 0.2,
+                 learning_rate: float = 0.001, momentum: float = 0.0, batch_size: int = 128,
+                 max_epochs: int = 200, lr_patience: int = 4, lr_factor: float = 0.2,
+                 stop_patience: int = 10, validation_fraction: float = 0.2,
+                 negative_pool: int = 0, anchor_repeats: int = 1, seed: int = 0) -> None:
+        self.width = width
+        self.embedding_dim = embedding_dim
+        self.margin = margin
+        self.learning_rate = learning_rate
+        self.momentum = momentum
+        self.batch_size = batch_size
+        self.max_epochs = max_epochs
+        self.lr_patience = lr_patience
+        self.lr_factor = lr_factor
+        self.stop_patience = stop_patience
+        self.validation_fraction = validation_fraction
+        self.negative_pool = negative_pool
+        self.anchor_repeats = anchor_repeats
+        self.seed = seed
+
+    # -- training ---------------------------------------------------------------------------
+    def fit(self, X: np.ndarray, y: np.ndarray, X_val: np.ndarray | None = None,
+            y_val: np.ndarray | None = None, progress=None, cancelled=None) -> TripletCNN:
+        """Train on (X, y); validate on (X_val, y_val) or on a stratified split of X.
+
+        `progress(epoch, max_epochs, losses)` is called after each epoch; `cancelled()` is
+        polled between batches (it raises to stop).
+        """
+        X, y = as_images(X), np.asarray(y)
+        if X_val is None:
+            X, X_val, y, y_val = train_test_split(
+                X, y, test_size=self.validation_fraction, stratify=y, random_state=self.seed)
+        X_val, y_val = as_images(X_val), np.asarray(y_val)
+        if len(np.unique(y)) < 2:
+            raise UserError("triplet training needs at least two classes")
+        torch.manual_seed(self.seed)
+        rng = np.random.default_rng(self.seed)
+        self.classes_ = np.unique(y)
+        self.mean_ = X.mean(axis=(0, 2)).astype(np.float32)
+        self.std_ = (X.std(axis=(0, 2)) + 1e-3).astype(np.float32)
+        self.model_ = StateImageNet(self.width, self.embedding_dim)
+        optimizer = torch.optim.SGD(self.model_.parameters(), lr=self.learning_rate,
+                                    momentum=self.momentum)
+        scheduler = torch.optim.lr_scheduler.ReduceLROnPlateau(
+            optimizer, factor=self.lr_factor, patience=self.lr_patience)
+        tx, tv = self._tensor(X), self._tensor(X_val)
+        best, best_state, waited = np.inf, None, 0
+        self.history_: dict[str, list[float]] = {"train_loss": [], "val_loss": [], "lr": []}
+        for epoch in range(self.max_epochs):
+            triplets = self._mine(tx, y, rng, self.anchor_repeats)
+            self.model_.train()
+            losses = []
+            for start in range(0, len(triplets), self.batch_size):
+                if cancelled is not None:
+                    cancelled()
+                a, p, n = triplets[start:start + self.batch_size].T
+                emb = self.model_(torch.cat([tx[a], tx[p], tx[n]]))
+                k = len(a)
+                loss = triplet_loss(emb[:k], emb[k:2 * k], emb[2 * k:], self.margin)
+                optimizer.zero_grad()
+                loss.backward()
+                optimizer.step()
+                losses.append(float(loss))
+            val_loss = self._loss(tv, y_val, np.random.default_rng(self.seed + 1))
+            self.history_["train_loss"].append(float(np.mean(losses)))
+            self.history_["val_loss"].append(val_loss)
+            self.history_["lr"].append(optimizer.param_groups[0]["lr"])
+            scheduler.step(val_loss)
+            if val_loss < best - 1e-6:
+                best, waited = val_loss, 0
+                best_state = {k: v.clone() for k, v in self.model_.state_dict().items()}
+            else:
+                waited += 1
+            if progress is not None:
+                progress(epoch + 1, self.max_epochs, self.history_)
+            if waited >= self.stop_patience:
+                break
+        if best_state is not None:
+            self.model_.load_state_dict(best_state)
+        self.model_.eval()
+        self.gallery_ = self.transform(X)
+        self.gallery_labels_ = y
+        return self
+
+    def _tensor(self, X: np.ndarray) -> torch.Tensor:
+        return torch.from_numpy((X - self.mean_[None, :, None]) / self.std_[None, :, None])
+
+    def _embed(self, t: torch.Tensor) -> np.ndarray:
+        was_training = self.model_.training
+        self.model_.eval()
+        with torch.no_grad():
+            out = torch.cat([self.model_(t[i:i + 512]) for i in range(0, len(t), 512)])
+        self.model_.train(was_training)
+        return out.numpy()
+
+    def _mine(self, t: torch.Tensor, y: np.ndarray, rng: np.random.Generator,
+              repeats: int) -> np.ndarray:
+        """(anchor, positive, negative) index rows: random positive, nearest negative."""
+        dist = cosine_distances(self._embed(t))
+        rows = []
+        anchors = np.concatenate([rng.permutation(len(y)) for _ in range(repeats)])
+        for a in anchors:
+            same = np.flatnonzero(y == y[a])
+            same = same[same != a]
+            if len(same) == 0:
+                continue
+            others = np.flatnonzero(y != y[a])
+            if 0 < self.negative_pool < len(others):
+                others = rng.choice(others, self.negative_pool, replace=False)
+            rows.append((a, rng.choice(same), others[np.argmin(dist[a, others])]))
+        return np.asarray(rows, dtype=np.int64).reshape(-1, 3)
+
+    def _loss(self, t: torch.Tensor, y: np.ndarray, rng: np.random.Generator) -> float:
+        triplets = self._mine(t, y, rng, 1)
+        if len(triplets) == 0:
+            return 0.0
+        emb = torch.from_numpy(self._embed(t))
+        a, p, n = triplets.T
+        return float(triplet_loss(emb[a], emb[p], emb[n], self.margin))
+
+    # -- using it ---------------------------------------------------------------------------
+    def transform(self, X: np.ndarray) -> np.ndarray:
+        """State images → embeddings (n × embedding_dim)."""
+        self._check_fitted()
+        return self._embed(self._tensor(as_images(X)))
+
+    def pairwise(self, X: np.ndarray, Y: np.ndarray | None = None) -> np.ndarray:
+        """d(x, y) of Eq. 2 between the embeddings of every X and every Y."""
+        return cosine_distances(self.transform(X), None if Y is None else self.transform(Y))
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        if not hasattr(self, "gallery_"):
+            raise UserError("no examples to compare with: fit the embedder first")
+        dist = cosine_distances(self.transform(X), self.gallery_)
+        return self.gallery_labels_[np.argmin(dist, axis=1)]
+
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "model_"):
+            raise UserError("the embedder is not trained yet (call fit or load a checkpoint)")
+
+    # -- checkpoints ------------------------------------------------------------------------
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        """Network weights plus the input normalisation, as plain tensors (safetensors)."""
+        self._check_fitted()
+        state = {f"net.{k}": v.detach().clone() for k, v in self.model_.state_dict().items()}
+        state["input.mean"] = torch.from_numpy(self.mean_.copy())
+        state["input.std"] = torch.from_numpy(self.std_.copy())
+        return state
+
+    def save(self, path: str | Path) -> Path:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        params = dict(self.get_params())
+        save_file(self.state_dict(), str(path), metadata={"params": json.dumps(params)})
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> TripletCNN:
+        """A trained embedder from a safetensors checkpoint (no pickle involved)."""
+        path = Path(path)
+        if not path.is_file():
+            raise UserError(f"checkpoint {str(path)!r} does not exist")
+        try:
+            from safetensors import safe_open
+
+            with safe_open(str(path), framework="pt") as fh:
+                params = json.loads((fh.metadata() or {}).get("params", "{}"))
+            state = load_file(str(path))
+        except Exception as exc:  # any decoding failure means a bad file
+            raise UserError(f"{path}: not a teach-a-sign checkpoint ({exc})") from None
+        model = cls(**params)
+        model.model_ = StateImageNet(model.width, model.embedding_dim)
+        try:
+            model.model_.load_state_dict({k[4:]: v for k, v in state.items()
+                                          if k.startswith("net.")})
+        except RuntimeError as exc:
+            raise UserError(f"{path}: weights do not fit the network ({exc})") from None
+        model.model_.eval()
+        model.mean_ = state["input.mean"].numpy()
+        model.std_ = state["input.std"].numpy()
+        return model

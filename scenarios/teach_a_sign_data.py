@@ -1,0 +1,96 @@
+"""The demonstrations teach-a-sign learns from: synthetic glove sessions or real Auslan.
+
+Synthetic: generate every performer's sessions (BVH motions), read them back through the
+same feature path a real Axis Neuron file takes, cut them into demonstrations, score the
+cut against the generator's ground truth, drop the bad takes by the stated rule and keep
+each remaining demonstration's state image and raw 12-channel series. Auslan: every
+`.tsd` file is already one demonstration.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from performers.glove import generate_corpus
+from recognizers.hand_track import HandTrack, auslan_rotation, track_from_auslan, track_from_bvh
+from recognizers.segmentation import bad_reasons, match_segments, precision_recall, segment
+from recognizers.state_image import state_image
+from sensors.auslan import load_auslan
+
+#: a found demonstration matches the truth when both ends are within this many frames
+SEGMENT_TOLERANCE_S = 0.2
+
+
+@dataclass
+class Demos:
+    """Demonstrations as parallel arrays; `groups` names who (or which session) made each."""
+
+    labels: np.ndarray
+    groups: np.ndarray
+    images: np.ndarray
+    series: list[np.ndarray]
+    fps: float
+    stats: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def classes(self) -> list[str]:
+        return sorted(set(self.labels.tolist()))
+
+    def __len__(self) -> int:
+        return len(self.labels)
+
+
+def _pack(tracks: list[HandTrack], labels: list[str], groups: list[str], fps: float,
+          stats: dict[str, float]) -> Demos:
+    return Demos(np.asarray(labels), np.asarray(groups),
+                 np.stack([state_image(t.series) for t in tracks]),
+                 [t.series for t in tracks], fps, stats)
+
+
+def synthetic_demos(performers: int = 12, repeats: int = 3, seed: int = 0,
+                    bad_rate: float = 0.12, variability: float = 1.0,
+                    fps: float = 60.0) -> Demos:
+    """Generate, segment and filter the synthetic corpus (see module docstring)."""
+    sessions = generate_corpus(performers, repeats, seed, fps, bad_rate, variability)
+    tracks, labels, groups = [], [], []
+    found_total = truth_total = matched_total = 0
+    dropped = dropped_bad = truly_bad = 0
+    for s in sessions:
+        track = track_from_bvh(s.motion)
+        found = segment(track)
+        truth = [(d.start, d.end) for d in s.demos]
+        matches = match_segments(found, truth, int(SEGMENT_TOLERANCE_S * fps))
+        reasons = bad_reasons(track, found)
+        found_total += len(found)
+        truth_total += len(truth)
+        matched_total += sum(m is not None for m in matches)
+        truly_bad += sum(bool(d.bad) for d in s.demos)
+        dropped += sum(bool(r) for r in reasons)
+        for demo, k in zip(s.demos, matches, strict=True):
+            if k is None:
+                continue
+            if reasons[k]:
+                dropped_bad += bool(demo.bad)
+                continue
+            tracks.append(track.cut(*found[k]))
+            labels.append(demo.sign)
+            groups.append(s.performer)
+    precision, recall = precision_recall(found_total, truth_total, matched_total)
+    bad_p, bad_r = precision_recall(dropped, truly_bad, dropped_bad)
+    stats = {"segmentation.precision": precision, "segmentation.recall": recall,
+             "bad_rule.precision": bad_p, "bad_rule.recall": bad_r,
+             "demos.generated": float(truth_total), "demos.kept": float(len(tracks))}
+    return _pack(tracks, labels, groups, fps, stats)
+
+
+def auslan_demos(data_dir: str, hand: str = "right", signs: tuple[str, ...] | None = None
+                 ) -> Demos:
+    """Every Auslan recording as a demonstration; `groups` is the session (tctoddS)."""
+    recordings = load_auslan(data_dir, signs=signs)
+    mean = Rotation.concatenate([auslan_rotation(r, hand) for r in recordings]).mean()
+    tracks = [track_from_auslan(r, hand, mean.as_quat()) for r in recordings]
+    return _pack(tracks, [r.sign for r in recordings], [r.session for r in recordings],
+                 recordings[0].fps, {"demos.kept": float(len(recordings))})

@@ -1,0 +1,177 @@
+"""The paper's evaluation protocol and the stricter ones, for the CNN and both baselines.
+
+- Leave-one-class-out (§2.3.4–2.3.5): one training per excluded class, ~20 % of the other
+  classes' data (stratified) for validation; n-way rounds for the *test* group (anchor and
+  positive from the excluded class, negatives from the held-out data of the other
+  classes) and the *train* group (everything from the validation data); each repeated.
+  On Auslan (95 classes) the folds are class-disjoint groups instead (e.g. 5 × 19), and
+  the test group's rounds draw every image from the unseen classes.
+- Strict k-held-out: k classes left out together, the test rounds drawn from them only.
+- Leave-one-performer-out: train without one performer; anchors are that performer's
+  demonstrations, positives and negatives other people's (a sign taught by someone else).
+
+The baselines' distance matrices are computed once for all demonstrations; every fold's
+rounds are drawn once and scored for all three recognizers (paired comparison).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from sklearn.model_selection import train_test_split
+
+from recognizers.nearest_neighbour import DtwOneNN, RawOneNN, series_dataset
+from recognizers.nway import draw_rounds, nway_accuracy
+from recognizers.triplet_cnn import TripletCNN
+from scenarios.teach_a_sign_data import Demos
+
+NWAYS = (4, 8, 12, 16)
+RECOGNIZERS = ("cnn", "dtw", "raw")
+
+
+@dataclass
+class Fold:
+    """One training: which items train, validate and form the test group."""
+
+    name: str
+    train: np.ndarray
+    val: np.ndarray
+    test: np.ndarray
+    test_pool: np.ndarray      # positives and negatives of the test group's rounds
+    anchors: np.ndarray | None = None  # test anchors, if not `test`
+
+
+@dataclass
+class ProtocolResult:
+    rows: list[dict] = field(default_factory=list)   # one per fold × group × repeat × rec × n
+    histories: dict[str, dict[str, list[float]]] = field(default_factory=dict)
+    models: dict[str, TripletCNN] = field(default_factory=dict)
+
+
+def baseline_distances(demos: Demos, dtw_step: int) -> dict[str, np.ndarray]:
+    """All-pairs distances of the two baselines (they learn nothing, so once suffices)."""
+    return {"dtw": DtwOneNN().pairwise(series_dataset(demos.series, dtw_step)),
+            "raw": RawOneNN().pairwise(demos.images)}
+
+
+def _split(demos: Demos, keep: np.ndarray, fraction: float, seed: int
+           ) -> tuple[np.ndarray, np.ndarray]:
+    labels = demos.labels[keep]
+    counts = {c: int(np.sum(labels == c)) for c in set(labels.tolist())}
+    stratify = labels if min(counts.values()) >= 2 else None
+    train, val = train_test_split(keep, test_size=fraction, stratify=stratify,
+                                  random_state=seed)
+    return np.sort(train), np.sort(val)
+
+
+def class_folds(demos: Demos, held_out: list[list[str]], fraction: float, seed: int,
+                strict: bool) -> list[Fold]:
+    """One fold per list of held-out classes; `strict` draws test negatives from them too."""
+    folds = []
+    for classes in held_out:
+        out = np.isin(demos.labels, classes)
+        train, val = _split(demos, np.flatnonzero(~out), fraction, seed)
+        test = np.flatnonzero(out)
+        pool = test if strict else np.concatenate([test, val])
+        folds.append(Fold("+".join(classes), train, val, test, pool))
+    return folds
+
+
+def performer_folds(demos: Demos, performers: list[str], fraction: float, seed: int
+                    ) -> list[Fold]:
+    folds = []
+    for who in performers:
+        mine = demos.groups == who
+        train, val = _split(demos, np.flatnonzero(~mine), fraction, seed)
+        others = np.flatnonzero(~mine)
+        folds.append(Fold(who, train, val, np.flatnonzero(mine), others,
+                          anchors=np.flatnonzero(mine)))
+    return folds
+
+
+def spread_pick(items: list[str], count: int) -> list[str]:
+    """`count` items spread evenly over the list (all when count ≥ len or ≤ 0)."""
+    if count <= 0 or count >= len(items):
+        return list(items)
+    return [items[int(i)] for i in np.linspace(0, len(items) - 1, count).round()]
+
+
+def run_folds(demos: Demos, folds: list[Fold], baselines: dict[str, np.ndarray],
+              make_model: Callable[[], TripletCNN], nways: tuple[int, ...], rounds: int,
+              repeats: int, seed: int, protocol: str, on_fold: Callable[[int, str], None],
+              on_epoch: Callable[[str, int, int, dict], None] | None = None,
+              cancelled: Callable[[], None] | None = None) -> ProtocolResult:
+    """Train one CNN per fold and score test and train groups for every recognizer."""
+    result = ProtocolResult()
+    for f, fold in enumerate(folds):
+        on_fold(f, fold.name)
+        model = make_model()
+        model.fit(demos.images[fold.train], demos.labels[fold.train],
+                  demos.images[fold.val], demos.labels[fold.val],
+                  progress=None if on_epoch is None else
+                  (lambda e, t, h, name=fold.name: on_epoch(name, e, t, h)),
+                  cancelled=cancelled)
+        result.histories[fold.name] = model.history_
+        result.models[fold.name] = model
+        used = np.unique(np.concatenate([fold.test, fold.val, fold.test_pool]))
+        local = {i: k for k, i in enumerate(used)}
+        cnn = model.pairwise(demos.images[used])
+        dists = {"cnn": cnn, **{k: v[np.ix_(used, used)] for k, v in baselines.items()}}
+        labels = demos.labels[used]
+        groups = {"test": (fold.test if fold.anchors is None else fold.anchors,
+                           fold.test_pool), "train": (fold.val, fold.val)}
+        rng = np.random.default_rng([seed, f])
+        for repeat in range(repeats):
+            for group, (anchors, pool) in groups.items():
+                a = np.array([local[i] for i in anchors])
+                p = np.array([local[i] for i in pool])
+                for n in nways:
+                    drawn = draw_rounds(labels, a, p, n, rounds, rng)
+                    for rec in RECOGNIZERS:
+                        result.rows.append({
+                            "protocol": protocol, "fold": fold.name, "repeat": repeat + 1,
+                            "group": group, "recognizer": rec, "n": n,
+                            "accuracy": nway_accuracy(dists[rec], drawn)})
+    return result
+
+
+def summary(rows: list[dict], protocol: str) -> dict[tuple[str, str, int], tuple[float, float]]:
+    """(recognizer, group, n) → (mean, SD) of accuracy over folds and repeats."""
+    out: dict[tuple[str, str, int], list[float]] = {}
+    for r in rows:
+        if r["protocol"] == protocol:
+            out.setdefault((r["recognizer"], r["group"], r["n"]), []).append(r["accuracy"])
+    return {k: (float(np.mean(v)), float(np.std(v))) for k, v in out.items()}
+
+
+def table1(stats: dict[tuple[str, str, int], tuple[float, float]], nways: tuple[int, ...]
+           ) -> list[dict]:
+    """The paper's Table 1 layout: a Test and a Train row per recognizer, mean ± SD in %."""
+    rows = []
+    for rec in RECOGNIZERS:
+        for group in ("test", "train"):
+            if (rec, group, nways[0]) not in stats:
+                continue
+            row: dict = {"recognizer": rec, "group": group.capitalize()}
+            for n in sorted(nways, reverse=True):
+                mean, sd = stats[(rec, group, n)]
+                row[f"{n}-way"] = f"{100 * mean:.2f} ± {100 * sd:.2f}"
+            rows.append(row)
+    return rows
+
+
+def table2(rows: list[dict], protocol: str, nways: tuple[int, ...]) -> list[dict]:
+    """The paper's Table 2 layout: per fold and repeat, train and test accuracies in %."""
+    cells: dict[tuple[str, str, int], dict] = {}
+    for r in rows:
+        if r["protocol"] != protocol:
+            continue
+        key = (r["recognizer"], r["fold"], r["repeat"])
+        row = cells.setdefault(key, {"recognizer": r["recognizer"], "test_class": r["fold"],
+                                     "repeat": r["repeat"]})
+        row[f"{r['group']}_{r['n']}way"] = round(100 * r["accuracy"], 1)
+    ordered = [f"{g}_{n}way" for g in ("train", "test") for n in sorted(nways, reverse=True)]
+    return [{k: row[k] for k in ("recognizer", "test_class", "repeat")} |
+            {k: row.get(k) for k in ordered} for row in cells.values()]
