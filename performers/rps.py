@@ -17,7 +17,7 @@ recognizer aligns them. Every draw comes from the `numpy.random.Generator` given
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.signal import butter, sosfilt
@@ -68,14 +68,6 @@ class RPSSubject:
     fatigue_per_min: float  # relative amplitude growth per minute of holding
     rotation: float  # armband rotation in electrodes (integer part permutes channels)
     handedness: str = "right"
-
-    def rotated(self, electrodes: int) -> RPSSubject:
-        """The same person with the armband turned by `electrodes` positions."""
-        return replace(self, rotation=self.rotation + electrodes)
-
-    def regained(self, rng: np.random.Generator, spread: float = 0.5) -> RPSSubject:
-        """The same person after re-donning the armband: new electrode contact gains."""
-        return replace(self, gains=tuple(np.exp(rng.normal(0.0, spread, 8)).round(4)))
 
 
 def make_subject(subject_id: int, rng: np.random.Generator, variability: float = 1.0,

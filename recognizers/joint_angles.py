@@ -21,9 +21,6 @@ import numpy as np
 from common.errors import UserError
 from sensors.leap import LeapFrame
 
-ANGLE_NAMES = tuple(f"{finger}.{joint}" for finger in ("thumb", "index", "middle", "ring", "pinky")
-                    for joint in ("mcp", "pip", "dip"))
-
 
 def bone_angle(v1: np.ndarray, v2: np.ndarray) -> np.ndarray:
     """Eq. 5 over the last axis, in degrees; a zero-length vector gives NaN."""

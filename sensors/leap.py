@@ -27,7 +27,6 @@ from common.errors import UserError
 
 PROTOCOL_VERSION = 6
 SERVICE_VERSION = "2.3.1+33747"
-FINGER_NAMES = ("thumb", "index", "middle", "ring", "pinky")
 JOINT_FIELDS = ("carpPosition", "mcpPosition", "pipPosition", "dipPosition", "btipPosition")
 HAND_VECTORS = ("palmPosition", "palmNormal", "direction")
 
