@@ -1,0 +1,350 @@
+"""Executors: run independent jobs in this process, a local process pool, or a Dask cluster.
+
+All three share one loop (`Executor.run`): submit every job, wait a little, forward the
+workers' start/progress/log events, and yield each `Outcome` as it finishes. A job whose
+worker died (a killed process, a lost Dask worker) is submitted again, up to
+`max_attempts` starts; any other error is the job's own and is returned, not retried.
+`map_jobs` is the ordered, all-or-nothing form a scenario uses for its folds.
+"""
+
+from __future__ import annotations
+
+import os
+import queue
+import signal
+import threading
+from abc import ABC, abstractmethod
+from collections import deque
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any
+
+from common.errors import UserError, choices_message
+from scenarios.events import Cancelled, Events
+from scenarios.sweeps.jobs import (
+    Job,
+    JobEvent,
+    Outcome,
+    limit_threads,
+    run_job,
+    set_process_channel,
+)
+
+EXECUTORS = ("serial", "local", "dask")
+POLL_S = 0.2
+
+
+class JobFailed(RuntimeError):
+    """A job of `map_jobs` failed after its retries; the message holds its traceback."""
+
+
+class Executor(ABC):
+    """Runs `Job`s; subclasses say how to submit, wait for and read one."""
+
+    name = ""
+
+    def __init__(self, workers: int, max_attempts: int = 3) -> None:
+        self.workers = workers
+        self.max_attempts = max_attempts
+        self._should_stop: Callable[[], bool] | None = None
+        self.notes: list[str] = []
+
+    # -- what subclasses provide -----------------------------------------------------------
+    @abstractmethod
+    def _submit(self, index: int, job: Job) -> Any: ...
+
+    @abstractmethod
+    def _wait(self, handles: list, timeout: float) -> list:
+        """The handles among `handles` that finished within `timeout` seconds."""
+
+    @abstractmethod
+    def _collect(self, handle: Any) -> tuple[str, Any]:
+        """`("ok", value)`, `("error", text)` or `("lost", why)` for a finished handle."""
+
+    @abstractmethod
+    def _drain(self) -> list[tuple]:
+        """Messages workers sent since the last call: `(index, kind, data)`."""
+
+    def _recover(self) -> None:
+        """Called after a worker was lost, before lost jobs are submitted again."""
+        return None
+
+    def _cancel(self, handles: list) -> None:
+        """Stop jobs still running or queued (Ctrl-C, cancel, an error in the caller)."""
+        return None
+
+    def close(self) -> None:
+        """Release workers; the executor may not be used afterwards."""
+        return None
+
+    def __enter__(self) -> Executor:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- the shared loop -------------------------------------------------------------------
+    def run(self, jobs: Sequence[Job], on_event: Callable[[JobEvent], None] | None = None,
+            should_stop: Callable[[], bool] | None = None) -> Iterator[Outcome]:
+        """Yield one `Outcome` per job as jobs finish (in any order).
+
+        `should_stop()` is polled a few times a second; when it returns true, queued and
+        running jobs are cancelled and `Cancelled` is raised. Closing the generator early
+        (or Ctrl-C) cancels them too.
+        """
+        self._should_stop = should_stop
+        starts = [0] * len(jobs)
+        started_now = [False] * len(jobs)
+        workers = [""] * len(jobs)
+        todo = deque(range(len(jobs)))
+        inflight: dict[Any, int] = {}
+        starts_since_recover = 0
+
+        def absorb() -> None:
+            nonlocal starts_since_recover
+            for index, kind, data in self._drain():
+                if kind == "start":
+                    starts[index] += 1
+                    started_now[index] = True
+                    workers[index] = data.get("worker", "")
+                    starts_since_recover += 1
+                if on_event is not None:
+                    on_event(JobEvent(index, kind, {**data, "attempt": starts[index]}))
+
+        try:
+            while todo or inflight:
+                while todo:
+                    index = todo.popleft()
+                    started_now[index] = False
+                    inflight[self._submit(index, jobs[index])] = index
+                done = self._wait(list(inflight), POLL_S)
+                absorb()
+                if should_stop is not None and should_stop():
+                    raise Cancelled()
+                lost_any = False
+                for handle in done:
+                    index = inflight.pop(handle)
+                    status, payload = self._collect(handle)
+                    common = {"index": index, "attempts": starts[index],
+                              "worker": workers[index]}
+                    if status == "lost":
+                        lost_any = True
+                        if not started_now[index] or starts[index] < self.max_attempts:
+                            todo.append(index)
+                        else:
+                            yield Outcome(**common, lost=True, error=(
+                                f"its worker died {starts[index]} times (last: {payload})"))
+                    elif status == "error":
+                        yield Outcome(**common, error=payload)
+                    else:
+                        yield Outcome(**common, value=payload)
+                if lost_any:
+                    if starts_since_recover == 0:
+                        raise RuntimeError(f"{self.name} workers die before starting any job")
+                    starts_since_recover = 0
+                    self._recover()
+        finally:
+            if inflight:
+                self._cancel(list(inflight))
+
+
+class SerialExecutor(Executor):
+    """Runs jobs one after another in this process: the reference the others must match.
+
+    Uses one torch thread while it runs, as every pool worker does, so serial and
+    parallel runs of the same seed give the same numbers.
+    """
+
+    name = "serial"
+
+    def __init__(self, max_attempts: int = 1) -> None:
+        super().__init__(workers=1, max_attempts=max_attempts)
+        self._pending: deque[tuple] = deque()
+        self._results: dict[int, tuple[bool, Any]] = {}
+
+    def _submit(self, index: int, job: Job) -> int:
+        import torch
+
+        before = torch.get_num_threads()
+        torch.set_num_threads(1)
+        try:
+            self._results[index] = run_job(index, job.fn, job.args, _ListChannel(self._pending),
+                                           stop=self._should_stop)
+        finally:
+            torch.set_num_threads(before)
+        return index
+
+    def _wait(self, handles: list, timeout: float) -> list:
+        return handles
+
+    def _collect(self, handle: int) -> tuple[str, Any]:
+        ok, payload = self._results.pop(handle)
+        return ("ok" if ok else "error"), payload
+
+    def _drain(self) -> list[tuple]:
+        out = list(self._pending)
+        self._pending.clear()
+        return out
+
+
+class _ListChannel:
+    """In-process channel of the serial executor."""
+
+    def __init__(self, sink: deque) -> None:
+        self._sink = sink
+
+    def send(self, message: tuple) -> None:
+        self._sink.append(message)
+
+
+class _QueueChannel:
+    """A manager queue proxy: a killed worker cannot leave it locked (a pipe queue can)."""
+
+    def __init__(self, q: Any) -> None:
+        self._q = q
+
+    def send(self, message: tuple) -> None:
+        self._q.put(message)
+
+
+def _ignore_sigint() -> None:
+    """Ctrl-C is the submitting process's to handle; it then stops the workers."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _init_local_worker(channel: _QueueChannel) -> None:
+    _ignore_sigint()
+    limit_threads()
+    set_process_channel(channel)
+
+
+class LocalExecutor(Executor):
+    """A `ProcessPoolExecutor` of fresh ("spawn") processes, one torch thread each.
+
+    Spawned, not forked, so no GL context or torch thread pool of this process is
+    inherited. A worker that dies breaks the whole pool (that is how the standard
+    library's pool reports it); the pool is then rebuilt and the unfinished jobs are
+    submitted again, each counted as an attempt only if it had started.
+    """
+
+    name = "local"
+
+    def __init__(self, workers: int | None = None, max_attempts: int = 3) -> None:
+        super().__init__(workers or os.cpu_count() or 1, max_attempts)
+        import multiprocessing
+        from multiprocessing.managers import SyncManager
+
+        self._ctx = multiprocessing.get_context("spawn")
+        self._manager = SyncManager(ctx=self._ctx)
+        self._manager.start(_ignore_sigint)
+        self._queue = self._manager.Queue()
+        self._pool: ProcessPoolExecutor | None = None
+
+    def _ensure_pool(self) -> ProcessPoolExecutor:
+        if self._pool is None:
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=self._ctx,
+                                             initializer=_init_local_worker,
+                                             initargs=(_QueueChannel(self._queue),))
+        return self._pool
+
+    def _submit(self, index: int, job: Job) -> Future:
+        return self._ensure_pool().submit(run_job, index, job.fn, job.args)
+
+    def _wait(self, handles: list, timeout: float) -> list:
+        return list(wait(handles, timeout=timeout, return_when=FIRST_COMPLETED).done)
+
+    def _collect(self, handle: Future) -> tuple[str, Any]:
+        try:
+            ok, payload = handle.result()
+        except BrokenProcessPool as exc:
+            return "lost", str(exc) or "worker process died"
+        return ("ok" if ok else "error"), payload
+
+    def _drain(self) -> list[tuple]:
+        out = []
+        while True:
+            try:
+                out.append(self._queue.get_nowait())
+            except queue.Empty:
+                return out
+
+    def _recover(self) -> None:
+        self._stop_pool()
+
+    def _cancel(self, handles: list) -> None:
+        self._stop_pool()
+
+    def _stop_pool(self) -> None:
+        """Shut the pool down without waiting for running jobs: terminate its processes.
+
+        `ProcessPoolExecutor` has no public way to stop running work before Python 3.14
+        (`terminate_workers`), so its process table is used directly.
+        """
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        processes = list(getattr(pool, "_processes", {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            if process.is_alive():
+                process.terminate()
+        for process in processes:
+            process.join(timeout=5)
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True)
+            self._pool = None
+        self._manager.shutdown()
+
+
+def make_executor(name: str, address: str | None = None, workers: int | None = None,
+                  max_attempts: int = 3) -> Executor:
+    """`serial`, `local` (process pool) or `dask` (`address` of a scheduler, else a
+    LocalCluster of `workers` processes); `workers` defaults to the number of cores."""
+    if name not in EXECUTORS:
+        raise UserError(choices_message("executor", name, EXECUTORS))
+    if address and name != "dask":
+        raise UserError(f"--address is for the dask executor (executor is {name!r})")
+    if workers is not None and workers < 1:
+        raise UserError(f"workers must be at least 1, got {workers}")
+    if name == "serial":
+        return SerialExecutor()
+    if name == "local":
+        return LocalExecutor(workers, max_attempts)
+    from scenarios.sweeps.dask_executor import DaskExecutor
+
+    return DaskExecutor(address, workers, max_attempts)
+
+
+def map_jobs(executor: Executor, fn: Callable[..., Any], arg_tuples: Sequence[tuple],
+             events: Events | None = None, label: str = "job") -> list[Any]:
+    """`[fn(*args) for args in arg_tuples]`, run on `executor`, results in input order.
+
+    For a scenario's own protocol (e.g. one job per leave-one-class-out fold). Progress
+    is the sum of the jobs' own fractions; `events.cancel()` stops the jobs and raises
+    `Cancelled`; a job that fails raises `JobFailed` with its traceback.
+    """
+    events = events if events is not None else Events()
+    jobs = [Job(fn, tuple(args), f"{label} {i}") for i, args in enumerate(arg_tuples)]
+    fractions = [0.0] * len(jobs)
+    lock = threading.Lock()
+
+    def on_event(event: JobEvent) -> None:
+        if event.kind == "progress" and event.data["total"] > 0:
+            with lock:
+                fractions[event.index] = min(1.0, event.data["done"] / event.data["total"])
+                events.progress(sum(fractions), len(jobs),
+                                f"{jobs[event.index].label}: {event.data['label']}")
+        elif event.kind == "log":
+            events.log(f"[{jobs[event.index].label}] {event.data['message']}")
+
+    values: list[Any] = [None] * len(jobs)
+    for outcome in executor.run(jobs, on_event, should_stop=lambda: events.cancelled):
+        if not outcome.ok:
+            raise JobFailed(f"{jobs[outcome.index].label} failed: {outcome.error}")
+        values[outcome.index] = outcome.value
+        fractions[outcome.index] = 1.0
+        events.progress(sum(fractions), len(jobs), f"{jobs[outcome.index].label} done")
+    return values
