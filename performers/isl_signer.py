@@ -20,8 +20,10 @@ from functools import cache
 
 import cv2
 import numpy as np
+from scipy.interpolate import RegularGridInterpolator
 from scipy.optimize import least_squares
 
+from common.settings import cache_dir
 from engines import Engine, Scene
 from engines.playback import play
 from performers.isl_gestures import Gesture, sample_path
@@ -115,37 +117,76 @@ def _base_pose(robot: Robot, gesture: Gesture) -> np.ndarray:
     return robot.vector({"r_wrist_yaw": 1.2, "l_wrist_yaw": 1.2}, base)
 
 
-@cache
-def arm_path(gesture: Gesture, side: str, amplitude: float, height: float) -> np.ndarray:
-    """Arm joint angles `[KNOTS, 4]` (shoulder pitch, roll, yaw, elbow) along a hand path.
+# the right hand's reachable frontal plane, sampled for the inverse kinematics table
+GRID_LATERAL = np.arange(-0.42, 0.3201, 0.025)
+GRID_UP = np.arange(-0.30, 0.3001, 0.025)
 
-    Solved knot by knot, each warm-started from the last; cached because every sample of a
-    performer repeats it (only speed, light and jitter change between them).
+
+IK_TABLE_VERSION = 1  # bump when the signer's arms, CHEST or the weights change
+
+
+@cache
+def _reach_table() -> RegularGridInterpolator:
+    """The right arm's inverse-kinematics table (see `_solve_reach_table`), kept in the
+    user cache folder after the first process that needed it (a plain .npy, no pickle)."""
+    path = cache_dir() / f"isl-signer-ik-v{IK_TABLE_VERSION}.npy"
+    shape = (len(GRID_LATERAL), len(GRID_UP), len(ARM))
+    table = None
+    if path.is_file():
+        table = np.load(path, allow_pickle=False)
+    if table is None or table.shape != shape:
+        table = _solve_reach_table()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        partial = path.with_name(path.name + ".partial.npy")
+        np.save(partial, table)
+        partial.replace(path)
+    return RegularGridInterpolator((GRID_LATERAL, GRID_UP), table)
+
+
+def _solve_reach_table() -> np.ndarray:
+    """Right-arm joint angles (shoulder pitch, roll, yaw, elbow) over the frontal plane.
+
+    Inverse kinematics is solved once per grid point (`least_squares` on the chain's
+    forward kinematics, warm-started along a snake path so neighbours get neighbouring
+    solutions) and interpolated for every path point after that: a whole data set's
+    hand paths then cost a table look-up instead of thousands of solves. The left arm is
+    the right arm's mirror image (its roll and yaw axes are mirrored in the description),
+    so it reads the table at the mirrored lateral position.
     """
-    robot, chain = _signer(), _arm_chain(side)
-    prefix = side[0]
-    index = [robot.joint_names.index(f"{prefix}_{j}") for j in ARM]
-    q = _base_pose(robot, gesture)
-    rest = robot.pose("present_hand")[index] if side == "right" else q[index]
+    robot, chain = _signer(), _arm_chain("right")
+    index = [robot.joint_names.index(f"r_{j}") for j in ARM]
+    in_chain = [chain.joint_names.index(f"r_{j}") for j in ARM]
+    rest = robot.pose("present_hand")[index]
     lo, hi = robot.lower[index], robot.upper[index]
-    # the chain's own joint vector, filled from the signer's base pose
-    q_chain = np.array([q[robot.joint_names.index(n)] for n in chain.joint_names])
-    in_chain = [chain.joint_names.index(f"{prefix}_{j}") for j in ARM]
-    performer = Performer(-1, 1.0, amplitude, 1.0, height, 0.0)
+    q_chain = np.array([robot.pose("neutral")[robot.joint_names.index(n)]
+                        for n in chain.joint_names])
+    weights = np.array([DEPTH_WEIGHT, 1.0, 1.0])
+    table = np.zeros((len(GRID_LATERAL), len(GRID_UP), len(ARM)))
+    x = np.clip(rest, lo + 1e-6, hi - 1e-6)
+    for i, lateral in enumerate(GRID_LATERAL):
+        ups = range(len(GRID_UP)) if i % 2 == 0 else reversed(range(len(GRID_UP)))
+        for j in ups:
+            target = CHEST + np.array([0.0, lateral, GRID_UP[j]])
+
+            def residual(v: np.ndarray, target: np.ndarray = target) -> np.ndarray:
+                q_chain[in_chain] = v
+                wrist = forward(chain, q_chain)["r_hand"][:3, 3]
+                return np.concatenate([weights * (wrist - target), REST_WEIGHT * (v - rest)])
+
+            x = least_squares(residual, x, bounds=(lo, hi), xtol=1e-4, ftol=1e-4).x
+            table[i, j] = x
+    return table
+
+
+def arm_path(gesture: Gesture, side: str, performer: Performer) -> np.ndarray:
+    """Arm joint angles `[KNOTS, 4]` (shoulder pitch, roll, yaw, elbow) along a hand path."""
     targets = _hand_target(
         sample_path(gesture.hands()[side], _ease(np.linspace(0, 1, KNOTS))), performer)
-    weights = np.array([DEPTH_WEIGHT, 1.0, 1.0])
-    x = np.clip(rest, lo + 1e-6, hi - 1e-6)
-    out = []
-    for target in targets:
-        def residual(v: np.ndarray, target: np.ndarray = target) -> np.ndarray:
-            q_chain[in_chain] = v
-            wrist = forward(chain, q_chain)[f"{prefix}_hand"][:3, 3]
-            return np.concatenate([weights * (wrist - target), REST_WEIGHT * (v - rest)])
-
-        x = least_squares(residual, x, bounds=(lo, hi), xtol=1e-4, ftol=1e-4).x
-        out.append(x.copy())
-    return np.array(out)
+    lateral = targets[:, 1] if side == "right" else -targets[:, 1]
+    up = targets[:, 2] - CHEST[2]
+    points = np.stack([np.clip(lateral, GRID_LATERAL[0], GRID_LATERAL[-1]),
+                       np.clip(up, GRID_UP[0], GRID_UP[-1])], axis=1)
+    return _reach_table()(points)
 
 
 def _ease(u: np.ndarray) -> np.ndarray:
@@ -161,7 +202,7 @@ def gesture_trajectory(gesture: Gesture, performer: Performer, duration: float) 
     for side in gesture.hands():
         prefix = side[0]
         index = [robot.joint_names.index(f"{prefix}_{j}") for j in ARM]
-        positions[:, index] = arm_path(gesture, side, performer.amplitude, performer.height)
+        positions[:, index] = arm_path(gesture, side, performer)
     times = np.linspace(0.0, duration / performer.speed, KNOTS)
     return Trajectory(times, robot.clamp(positions), tuple(robot.joint_names))
 

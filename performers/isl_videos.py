@@ -1,10 +1,11 @@
 """A set of synthetic ISL gesture videos on disk: real video files plus `manifest.csv`.
 
-Sample j of every gesture is signed by performer `j mod performers` under illumination
-`j mod len(illuminations)`, so with 10 samples, 5 performers and 4 lights every performer
-signs every gesture twice, under two different lights, and every light is used — a split
-by performer or by illumination always has both sides. Every random draw comes from
-`(seed, gesture, sample)`, so a video does not depend on which others were made with it.
+Sample j of gesture g is signed by performer `j mod performers` under illumination
+`(j + g) mod len(illuminations)`: every performer signs every gesture `per_gesture /
+performers` times, and across the gestures every performer is seen under every light, so
+performer and light are never confounded and a split by either always has both sides.
+Every random draw comes from `(seed, gesture, sample)`, so a video does not depend on
+which others were made with it.
 
 `cached_isl_videos` keeps a set under the user cache folder, keyed by everything that
 changes its pixels, so the scenario and `hri classify` render it once.
@@ -32,7 +33,7 @@ from sensors.video import write_video
 
 Progress = Callable[[int, int, str], None]
 # bump when the signer, gestures or rendering change, so cached sets are rendered again
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -85,7 +86,7 @@ def write_isl_videos(out: str | Path, spec: VideoSetSpec, progress: Progress | N
                 if check_cancelled is not None:
                     check_cancelled()
                 performer = people[j % len(people)]
-                light = spec.illuminations[j % len(spec.illuminations)]
+                light = spec.illuminations[(j + g_index) % len(spec.illuminations)]
                 rng = np.random.default_rng([spec.seed, g_index, j])
                 frames = perform(engine, gesture(name), performer, light, rng, spec.width,
                                  spec.height, spec.fps, spec.duration)

@@ -1,0 +1,79 @@
+"""The isl-act lookup table (gesture class → HOAP-2 action) and performing an action.
+
+The table is TOML (`scenarios/isl_actions.toml` is shipped; a user's copy may replace
+it), so changing what the robot does for a sign is an edit, not a code change. Every
+gesture the recogniser knows must map to one of the eight shipped actions; a typo is a
+`UserError` naming the file and the key.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from common.errors import UserError, choices_message
+from engines import make_engine
+from engines.playback import play
+from robots import get_robot
+from robots.description import Camera
+from robots.hoap2_actions import ACTIONS, load_action
+from robots.trajectory import Trajectory
+
+# three-quarter view, close: forward motions (punches, steps, a kick) stay visible
+ROBOT_CAMERA = Camera((0.0, 0.0, 0.24), 0.8, 215.0, -12.0)
+
+
+def default_lookup_path() -> Path:
+    return Path(str(resources.files("scenarios").joinpath("isl_actions.toml")))
+
+
+def load_lookup(path: str | Path | None = None, gestures: tuple[str, ...] | None = None
+                ) -> dict[str, str]:
+    """`{gesture: action}` from a TOML file with an `[actions]` table.
+
+    With `gestures`, every one of them must be mapped (the robot must have something to
+    do for whatever is recognised); keys outside them are reported too.
+    """
+    path = Path(path) if path is not None else default_lookup_path()
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise UserError(f"lookup table {str(path)!r} does not exist") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise UserError(f"{path}: not valid TOML ({exc})") from None
+    table = data.get("actions")
+    if not isinstance(table, dict) or not table:
+        raise UserError(f"{path}: needs an [actions] table of gesture = \"action\" lines")
+    for gesture, action in table.items():
+        if not isinstance(action, str) or action not in ACTIONS:
+            raise UserError(f"{path}: actions.{gesture}: "
+                            + choices_message("HOAP-2 action", str(action), ACTIONS))
+    if gestures is not None:
+        unknown = sorted(set(table) - set(gestures))
+        if unknown:
+            raise UserError(f"{path}: actions.{unknown[0]}: "
+                            + choices_message("gesture", unknown[0], gestures))
+        missing = [g for g in gestures if g not in table]
+        if missing:
+            raise UserError(f"{path}: no action for gesture(s) {', '.join(missing)}")
+    return dict(table)
+
+
+def perform_action(action: str, engine_name: str, frames: int = 4, width: int = 320,
+                   height: int = 240) -> tuple[Trajectory, list[np.ndarray]]:
+    """HOAP-2 plays the action's motion file on an engine; `frames` evenly spaced frames.
+
+    Returns the measured joint trajectory (what the robot really did) and the frames.
+    """
+    trajectory = load_action(action)
+    robot = get_robot("hoap2")
+    fps = max(frames, 1) / trajectory.duration
+    with make_engine(engine_name) as engine:
+        engine.load(robot)
+        played = play(engine, trajectory, camera=ROBOT_CAMERA, fps=fps, width=width,
+                      height=height)
+    measured = Trajectory(played.times, played.positions, tuple(robot.joint_names))
+    return measured, played.frames[:frames]
