@@ -30,7 +30,9 @@ class AngleKNN(ClassifierMixin, BaseEstimator):
             raise UserError(f"k-NN training angles must be a finite 2-D array, got shape "
                             f"{X.shape} with {int(np.sum(~np.isfinite(X)))} NaN/inf values")
         self.pipeline_ = make_pipeline(
-            SimpleImputer(strategy="mean"), KNeighborsClassifier(self.n_neighbors))
+            SimpleImputer(strategy="mean"),
+            # brute force: one window against a few thousand 15-D points beats a tree
+            KNeighborsClassifier(self.n_neighbors, algorithm="brute"))
         self.pipeline_.fit(X, y)
         self.classes_ = self.pipeline_.classes_
         self.n_features_in_ = X.shape[1]
