@@ -63,6 +63,7 @@ class StreamStatus:
     rebased: int
     since_last_frame: float | None
     last_error: str
+    dropped: int = 0  # frames the source itself skipped (a camera falling behind)
 
     @property
     def reconnects(self) -> int:
@@ -73,8 +74,8 @@ class StreamStatus:
             f", last frame {self.since_last_frame:.1f}s ago"
         error = f" — {self.last_error}" if self.last_error and self.state != "connected" else ""
         return (f"{self.address}: {self.state} · {self.frames} frames · {self.malformed} "
-                f"malformed · {self.overwritten} overwritten · {self.reconnects} reconnects"
-                f"{age}{error}")
+                f"malformed · {self.overwritten} overwritten · {self.dropped} dropped · "
+                f"{self.reconnects} reconnects{age}{error}")
 
 
 class StreamClient(ABC, Generic[T]):
@@ -99,6 +100,7 @@ class StreamClient(ABC, Generic[T]):
         self._thread: threading.Thread | None = None
         self._state = "connecting"
         self._connects = self._frames = self._malformed = self._stalls = self._rebased = 0
+        self._dropped = 0
         self._last_error = ""
         self._fatal: UserError | None = None
         self._last_frame_at: float | None = None
@@ -189,7 +191,7 @@ class StreamClient(ABC, Generic[T]):
                 state = "stalled"
             return StreamStatus(str(self.address), state, self._connects, self._frames,
                                 self._malformed, self.ring.overwritten, self._stalls,
-                                self._rebased, since, self._last_error)
+                                self._rebased, since, self._last_error, self._dropped)
 
     def _quiet(self, now: float) -> float:
         """Seconds since the last frame of this connection (or since it opened)."""
@@ -209,7 +211,8 @@ class StreamClient(ABC, Generic[T]):
     def _run(self) -> None:
         delay = self.backoff
         while not self._stop.is_set():
-            self._set_state("connecting")
+            if self._state != "disconnected":  # retries stay "disconnected" until one works
+                self._set_state("connecting")
             try:
                 connection = self._open()
             except (OSError, ConnectionError) as exc:
@@ -307,6 +310,11 @@ class StreamClient(ABC, Generic[T]):
             self._last_gap = stamp - last
         self._last_stamp = stamp
         return self._restamped(value, stamp) if self._offset else value
+
+    def count_dropped(self, n: int) -> None:
+        """Record `n` frames the source skipped before they reached us."""
+        with self._lock:
+            self._dropped += n
 
     def _count_malformed(self, reason: str) -> None:
         with self._lock:

@@ -98,7 +98,7 @@ class WebSocketConnection:
             self._ws = connect(url, open_timeout=connect_timeout, compression=None,
                                max_size=MAX_MESSAGE)
         except (OSError, InvalidHandshake) as exc:
-            raise ConnectionError(f"cannot open {url} ({exc})") from None
+            raise ConnectionError(str(exc) or type(exc).__name__) from None
 
     def send(self, message: str) -> None:
         self._ws.send(message)
