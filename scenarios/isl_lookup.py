@@ -23,7 +23,7 @@ from robots.hoap2_actions import ACTIONS, load_action
 from robots.trajectory import Trajectory
 
 # three-quarter view, close: forward motions (punches, steps, a kick) stay visible
-ROBOT_CAMERA = Camera((0.0, 0.0, 0.24), 0.8, 215.0, -12.0)
+ROBOT_CAMERA = Camera((0.0, 0.0, 0.3), 1.1, 215.0, -10.0)
 
 
 def default_lookup_path() -> Path:
@@ -63,17 +63,23 @@ def load_lookup(path: str | Path | None = None, gestures: tuple[str, ...] | None
 
 
 def perform_action(action: str, engine_name: str, frames: int = 4, width: int = 320,
-                   height: int = 240) -> tuple[Trajectory, list[np.ndarray]]:
-    """HOAP-2 plays the action's motion file on an engine; `frames` evenly spaced frames.
+                   height: int = 240, fps: float = 10.0) -> tuple[Trajectory, list[np.ndarray]]:
+    """HOAP-2 plays the action's motion file on an engine; returns the measured joint
+    trajectory (what the robot really did) and `frames` frames that show the action.
 
-    Returns the measured joint trajectory (what the robot really did) and the frames.
+    Frames are rendered at `fps`; the motion is cut into `frames` equal parts and from each
+    the frame farthest from the neutral pose is kept — the peak of a step or a punch, not
+    the moment between two of them.
     """
     trajectory = load_action(action)
     robot = get_robot("hoap2")
-    fps = max(frames, 1) / trajectory.duration
     with make_engine(engine_name) as engine:
         engine.load(robot)
         played = play(engine, trajectory, camera=ROBOT_CAMERA, fps=fps, width=width,
                       height=height)
     measured = Trajectory(played.times, played.positions, tuple(robot.joint_names))
-    return measured, played.frames[:frames]
+    at_frames = measured.sample(np.array(played.frame_times))
+    effort = np.abs(at_frames - robot.pose("neutral")).sum(axis=1)
+    chosen = [int(part[np.argmax(effort[part])])
+              for part in np.array_split(np.arange(len(played.frames)), frames) if len(part)]
+    return measured, [played.frames[i] for i in chosen]
