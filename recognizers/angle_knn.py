@@ -1,9 +1,9 @@
 """k-NN on finger joint angles: the vision half of the AdaRL-MDF ensemble.
 
-scikit-learn's `KNeighborsClassifier` does the work. Training angles must be complete
-(a NaN in `fit` is a `UserError`); at prediction a mean imputer (`SimpleImputer`) fills
-an occluded finger's NaN angle with the training mean, so k-NN still answers — which is
-exactly why k-NN alone degrades under occlusion and the ensemble falls back on sEMG.
+scikit-learn's `KNeighborsClassifier` does the work. Angles must be complete (NaN is a
+`UserError`), unless `impute_missing=True`: then prediction fills an occluded finger's
+NaN angle with the training mean (`SimpleImputer`), so k-NN alone still answers under
+occlusion — badly, which is why the ensemble falls back on sEMG instead.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.impute import SimpleImputer
 from sklearn.neighbors import KNeighborsClassifier
 from sklearn.pipeline import make_pipeline
-from sklearn.utils.validation import check_is_fitted
+from sklearn.utils.validation import check_is_fitted, validate_data
 
 from common.errors import UserError
 
@@ -21,21 +21,21 @@ from common.errors import UserError
 class AngleKNN(ClassifierMixin, BaseEstimator):
     """k nearest neighbours (Euclidean, degrees) on the 15 window-mean joint angles."""
 
-    def __init__(self, n_neighbors: int = 5) -> None:
+    def __init__(self, n_neighbors: int = 5, impute_missing: bool = False) -> None:
         self.n_neighbors = n_neighbors
+        self.impute_missing = impute_missing
 
     def fit(self, X: np.ndarray, y: np.ndarray) -> AngleKNN:
-        X = np.asarray(X, dtype=float)
-        if X.ndim != 2 or not np.all(np.isfinite(X)):
-            raise UserError(f"k-NN training angles must be a finite 2-D array, got shape "
-                            f"{X.shape} with {int(np.sum(~np.isfinite(X)))} NaN/inf values")
+        try:
+            X, y = validate_data(self, X, y, dtype=float)
+        except ValueError as exc:
+            raise UserError(f"k-NN training angles: {exc}") from None
         self.pipeline_ = make_pipeline(
             SimpleImputer(strategy="mean"),
             # brute force: one window against a few thousand 15-D points beats a tree
             KNeighborsClassifier(self.n_neighbors, algorithm="brute"))
         self.pipeline_.fit(X, y)
         self.classes_ = self.pipeline_.classes_
-        self.n_features_in_ = X.shape[1]
         return self
 
     @classmethod
@@ -48,7 +48,13 @@ class AngleKNN(ClassifierMixin, BaseEstimator):
 
     def predict_proba(self, X: np.ndarray) -> np.ndarray:
         check_is_fitted(self)
-        return self.pipeline_.predict_proba(np.asarray(X, dtype=float))
+        finite = "allow-nan" if self.impute_missing else True
+        try:
+            X = validate_data(self, X, reset=False, dtype=float, ensure_all_finite=finite)
+        except ValueError as exc:
+            raise UserError(f"k-NN angles: {exc}") from None
+        return self.pipeline_.predict_proba(X)
 
     def predict(self, X: np.ndarray) -> np.ndarray:
-        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
+        proba = self.predict_proba(X)  # checks fitted before classes_ is read
+        return self.classes_[np.argmax(proba, axis=1)]

@@ -112,4 +112,5 @@ class EmgCNN(ClassifierMixin, BaseEstimator):
             return torch.softmax(self.module_(self._windows(X)), dim=1).numpy()
 
     def predict(self, X: np.ndarray) -> np.ndarray:
-        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
+        proba = self.predict_proba(X)  # checks fitted before classes_ is read
+        return self.classes_[np.argmax(proba, axis=1)]

@@ -83,4 +83,5 @@ class FusionEnsemble(ClassifierMixin, BaseEstimator):
         return w * p_vision + (1.0 - w) * p_semg
 
     def predict(self, X: np.ndarray) -> np.ndarray:
-        return self.classes_[np.argmax(self.predict_proba(X), axis=1)]
+        proba = self.predict_proba(X)  # checks fitted before classes_ is read
+        return self.classes_[np.argmax(proba, axis=1)]

@@ -10,6 +10,7 @@ second half measures accuracy before and after.
 
 from __future__ import annotations
 
+import copy
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -167,8 +168,9 @@ def occlusion_table(ensemble: FusionEnsemble, n_train: int, n_test: int, seconds
     occluded = subject_windows(people, seconds, kalman, rng)
     angles, emg = split_fused(occluded.X, ensemble.window)
     seen = ensemble.vision_available(occluded.X)
+    imputing = copy.copy(ensemble.knn_).set_params(impute_missing=True)  # same fit
     acc = {
-        "k-NN": float(np.mean(ensemble.knn_.predict(angles) == occluded.y)),
+        "k-NN": float(np.mean(imputing.predict(angles) == occluded.y)),
         "DCNN": float(np.mean(ensemble.dcnn_.predict(emg) == occluded.y)),
         "Ensemble": float(np.mean(ensemble.predict(occluded.X) == occluded.y)),
     }

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pytest
 import torch
@@ -59,7 +61,10 @@ def test_under_occlusion_the_ensemble_falls_back_on_semg(fitted):
     seen = ensemble.vision_available(occluded.X)
     assert 0.1 < seen.mean() < 0.9  # a real mix of tracked and occluded windows
     angles, _ = split_fused(occluded.X)
-    knn = np.mean(ensemble.knn_.predict(angles) == occluded.y)
+    with pytest.raises(UserError, match="NaN"):
+        ensemble.knn_.predict(angles)  # k-NN alone cannot answer without its fingers
+    imputing = copy.copy(ensemble.knn_).set_params(impute_missing=True)
+    knn = np.mean(imputing.predict(angles) == occluded.y)
     fused = ensemble.score(occluded.X, occluded.y)
     assert fused >= 0.85  # the stated floor
     assert fused > knn
