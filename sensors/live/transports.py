@@ -11,6 +11,7 @@ our memory.
 
 from __future__ import annotations
 
+import contextlib
 import re
 import socket
 from typing import Protocol
@@ -40,7 +41,7 @@ class _Splitter:
     def feed(self, data: bytes) -> list:
         self._buffer += data
         *complete, self._buffer = self._pattern.split(self._buffer)
-        out: list = [m for m in complete if m.strip()]
+        out: list = [m if len(m) <= self._max else OVERSIZED for m in complete if m.strip()]
         if len(self._buffer) > self._max:
             self._buffer = b""
             out.append(OVERSIZED)
@@ -94,9 +95,10 @@ class WebSocketConnection:
         from websockets.exceptions import InvalidHandshake
         from websockets.sync.client import connect
 
+        self._scope = contextlib.ExitStack()  # websockets ≥ 17.1 wants a context manager
         try:
-            self._ws = connect(url, open_timeout=connect_timeout, compression=None,
-                               max_size=MAX_MESSAGE)
+            self._ws = self._scope.enter_context(connect(
+                url, open_timeout=connect_timeout, compression=None, max_size=MAX_MESSAGE))
         except (OSError, InvalidHandshake) as exc:
             raise ConnectionError(str(exc) or type(exc).__name__) from None
 
@@ -112,4 +114,4 @@ class WebSocketConnection:
             raise ConnectionError(f"closed by the server ({exc})") from None
 
     def close(self) -> None:
-        self._ws.close()
+        self._scope.close()

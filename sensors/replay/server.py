@@ -108,6 +108,8 @@ class TcpBroadcast(Transport):
     def close(self) -> None:
         listener, self._listener = self._listener, None
         if listener is not None:
+            with contextlib.suppress(OSError):  # wakes the accepting thread (Linux)
+                listener.shutdown(socket.SHUT_RDWR)
             listener.close()
         with self._lock:
             clients, self._clients = self._clients, []
