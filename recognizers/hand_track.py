@@ -34,11 +34,13 @@ REQUIRED_JOINTS = ("RightArm", "RightHand")
 
 @dataclass(frozen=True)
 class HandTrack:
-    """`series` is frames × 12 (CHANNELS); `fps` its frame rate; `handedness` 'right'/'left'."""
+    """`series` is frames × 12 (CHANNELS); `fps` its frame rate; `handedness` 'right'/'left';
+    `arm_length` the shoulder→wrist length in the location's units (None if unknown)."""
 
     series: np.ndarray
     fps: float
     handedness: str = "right"
+    arm_length: float | None = None
 
     @property
     def location(self) -> np.ndarray:
@@ -56,7 +58,7 @@ class HandTrack:
         return len(self.series)
 
     def cut(self, start: int, end: int) -> HandTrack:
-        return HandTrack(self.series[start:end], self.fps, self.handedness)
+        return HandTrack(self.series[start:end], self.fps, self.handedness, self.arm_length)
 
 
 #: hand rotation (body frame) the hemisphere of every demonstration is chosen against:
@@ -104,8 +106,10 @@ def track_from_bvh(motion: BvhMotion) -> HandTrack:
         bent = sum(local[motion.index(j)].magnitude() for j in joints)
         full = np.deg2rad(sum(FULL_FLEXION_DEG[finger][: len(joints)]))
         flexion[:, f] = np.clip(bent / full, 0, 1)
+    arm = sum(float(np.linalg.norm(motion.joints[motion.index(j)].offset))
+              for j in ("RightForeArm", "RightHand") if j in names) / height
     return HandTrack(np.concatenate([location, quaternion, flexion], axis=1),
-                     1.0 / motion.frame_time)
+                     1.0 / motion.frame_time, "right", arm or None)
 
 
 def auslan_rotation(rec: AuslanRecording, hand: str = "right") -> Rotation:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from safetensors.torch import load_file, save_file
+from safetensors.torch import load, save
 from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.model_selection import train_test_split
 
@@ -105,7 +105,7 @@ class TripletCNN(ClassifierMixin, BaseEstimator):
                 optimizer.zero_grad()
                 loss.backward()
                 optimizer.step()
-                losses.append(float(loss))
+                losses.append(float(loss.detach()))
             val_loss = self._loss(tv, y_val, np.random.default_rng(self.seed + 1))
             self.history_["train_loss"].append(float(np.mean(losses)))
             self.history_["val_loss"].append(val_loss)
@@ -135,6 +135,7 @@ class TripletCNN(ClassifierMixin, BaseEstimator):
         self.model_.eval()
         with torch.no_grad():
             out = torch.cat([self.model_(t[i:i + 512]) for i in range(0, len(t), 512)])
+            out = out.detach()
         self.model_.train(was_training)
         return out.numpy()
 
@@ -192,35 +193,41 @@ class TripletCNN(ClassifierMixin, BaseEstimator):
         state["input.std"] = torch.from_numpy(self.std_.copy())
         return state
 
+    def to_bytes(self) -> bytes:
+        """The checkpoint as safetensors bytes (hyper-parameters in its metadata)."""
+        return save(self.state_dict(), metadata={"params": json.dumps(dict(self.get_params()))})
+
     def save(self, path: str | Path) -> Path:
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        params = dict(self.get_params())
-        save_file(self.state_dict(), str(path), metadata={"params": json.dumps(params)})
+        path.write_bytes(self.to_bytes())
         return path
 
     @classmethod
-    def load(cls, path: str | Path) -> TripletCNN:
-        """A trained embedder from a safetensors checkpoint (no pickle involved)."""
-        path = Path(path)
-        if not path.is_file():
-            raise UserError(f"checkpoint {str(path)!r} does not exist")
+    def from_bytes(cls, data: bytes, source: str = "checkpoint") -> TripletCNN:
+        """A trained embedder from safetensors bytes (no pickle involved)."""
         try:
-            from safetensors import safe_open
-
-            with safe_open(str(path), framework="pt") as fh:
-                params = json.loads((fh.metadata() or {}).get("params", "{}"))
-            state = load_file(str(path))
+            header_len = int.from_bytes(data[:8], "little")
+            header = json.loads(data[8:8 + header_len])
+            params = json.loads(header.get("__metadata__", {}).get("params", "{}"))
+            state = load(data)
+            model = cls(**params)
         except Exception as exc:  # any decoding failure means a bad file
-            raise UserError(f"{path}: not a teach-a-sign checkpoint ({exc})") from None
-        model = cls(**params)
+            raise UserError(f"{source}: not a teach-a-sign checkpoint ({exc})") from None
         model.model_ = StateImageNet(model.width, model.embedding_dim)
         try:
             model.model_.load_state_dict({k[4:]: v for k, v in state.items()
                                           if k.startswith("net.")})
-        except RuntimeError as exc:
-            raise UserError(f"{path}: weights do not fit the network ({exc})") from None
+            model.mean_ = state["input.mean"].numpy()
+            model.std_ = state["input.std"].numpy()
+        except (RuntimeError, KeyError) as exc:
+            raise UserError(f"{source}: weights do not fit the network ({exc})") from None
         model.model_.eval()
-        model.mean_ = state["input.mean"].numpy()
-        model.std_ = state["input.std"].numpy()
         return model
+
+    @classmethod
+    def load(cls, path: str | Path) -> TripletCNN:
+        path = Path(path)
+        if not path.is_file():
+            raise UserError(f"checkpoint {str(path)!r} does not exist")
+        return cls.from_bytes(path.read_bytes(), str(path))

@@ -34,6 +34,7 @@ class Demos:
     series: list[np.ndarray]
     fps: float
     stats: dict[str, float] = field(default_factory=dict)
+    arm_length: float | None = None  # shoulder→wrist in location units (None: Auslan)
 
     @property
     def classes(self) -> list[str]:
@@ -47,7 +48,7 @@ def _pack(tracks: list[HandTrack], labels: list[str], groups: list[str], fps: fl
           stats: dict[str, float]) -> Demos:
     return Demos(np.asarray(labels), np.asarray(groups),
                  np.stack([state_image(t.series) for t in tracks]),
-                 [t.series for t in tracks], fps, stats)
+                 [t.series for t in tracks], fps, stats, tracks[0].arm_length)
 
 
 def synthetic_demos(performers: int = 12, repeats: int = 3, seed: int = 0,

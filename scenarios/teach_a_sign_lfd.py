@@ -1,0 +1,126 @@
+"""One-shot learning from demonstration: teach, recognise and perform one sign.
+
+The pieces the `hri teach / recognize / perform` commands and the scenario's episodes
+share: turn a glove file into a demonstration, embed it, retarget it to the robot, store
+both in the sign library, look a new demonstration up (with open-set rejection), and play
+a stored sign on an engine.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from common.errors import UserError
+from engines import make_engine
+from engines.playback import Playback, play
+from recognizers.hand_track import HandTrack, track_from_bvh
+from recognizers.metrics import cosine_distances
+from recognizers.segmentation import bad_reasons, segment
+from recognizers.state_image import state_image
+from recognizers.triplet_cnn import TripletCNN
+from robots import get_robot
+from robots.retarget import Retargeted, retarget
+from robots.trajectory import Trajectory
+from scenarios.sign_library import Example, Match, SignLibrary
+from sensors.bvh import read_bvh
+
+#: where Auslan's tracker positions (metres, arbitrary origin) land in the signing space
+AUSLAN_SPACE = (np.array([0.55, 0.1, -0.15]), 1.0 / 0.6)
+
+
+def demonstration_from_file(path: str | Path) -> HandTrack:
+    """A BVH file as one demonstration: the longest good segment if the file holds a
+    session with rests, else the whole recording."""
+    track = track_from_bvh(read_bvh(path))
+    segments = segment(track)
+    good = [s for s, r in zip(segments, bad_reasons(track, segments), strict=True) if not r]
+    if len(good) > 1 or (good and good[0][1] - good[0][0] < 0.8 * len(track)):
+        start, end = max(good, key=lambda s: s[1] - s[0])
+        track = track.cut(start, end)
+    if len(track) < 2:
+        raise UserError(f"{path}: fewer than 2 frames of motion")
+    return track
+
+
+def imitation_inputs(track: HandTrack) -> tuple[np.ndarray, Rotation, np.ndarray]:
+    """Location in arm lengths from the shoulder, hand rotation, flexions."""
+    if track.arm_length:
+        location = track.location / track.arm_length
+    else:
+        offset, scale = AUSLAN_SPACE
+        location = (track.location - track.location.mean(axis=0)) * scale + offset
+    return location, Rotation.from_quat(track.quaternion), track.flexion
+
+
+def imitate(track: HandTrack, robot_name: str = "rasa") -> Retargeted:
+    location, rotation, flexion = imitation_inputs(track)
+    return retarget(get_robot(robot_name), location, rotation, flexion, track.fps)
+
+
+def calibrate_threshold(model: TripletCNN, images: np.ndarray, labels: np.ndarray) -> float:
+    """Open-set threshold from validation data: a known sign's distance is its nearest
+    same-sign example, an unknown sign's is its nearest other-sign example; the threshold
+    is the cut between the two that gets most of both right."""
+    dist = cosine_distances(model.transform(images))
+    np.fill_diagonal(dist, np.inf)
+    labels = np.asarray(labels)
+    same = labels[:, None] == labels[None, :]
+    known = np.where(same, dist, np.inf).min(axis=1)
+    unknown = np.where(~same, dist, np.inf).min(axis=1)
+    known, unknown = known[np.isfinite(known)], unknown[np.isfinite(unknown)]
+    if len(known) == 0 or len(unknown) == 0:
+        raise UserError("threshold calibration needs ≥ 2 examples of ≥ 2 signs")
+    cuts = np.unique(np.concatenate([known, unknown]))
+    score = [(np.mean(known <= c) + np.mean(unknown > c)) / 2 for c in cuts]
+    return float(cuts[int(np.argmax(score))])
+
+
+@dataclass(frozen=True)
+class Taught:
+    name: str
+    examples: int
+    imitation: Retargeted
+
+
+def teach(library: SignLibrary, model: TripletCNN, name: str, track: HandTrack,
+          source: str, robot_name: str = "rasa", mode: str = "add") -> Taught:
+    image = state_image(track.series)
+    embedding = model.transform(image[None])[0]
+    imitation = imitate(track, robot_name)
+    traj = imitation.trajectory
+    count = library.teach(name, Example(name, embedding, image, traj.joint_names, traj.times,
+                                        traj.positions, source), mode)
+    return Taught(name, count, imitation)
+
+
+def recognize(library: SignLibrary, model: TripletCNN, track: HandTrack) -> Match:
+    return library.recognize(model.transform(state_image(track.series)[None])[0])
+
+
+def stored_trajectory(library: SignLibrary, name: str) -> Trajectory:
+    examples = library.examples(name)
+    if not examples:
+        raise UserError(f"no sign {name!r} in {library.path} (signs: "
+                        f"{', '.join(library.names()) or 'none'})")
+    e = examples[-1]
+    return Trajectory(e.times.astype(float), e.positions.astype(float), e.joint_names)
+
+
+def perform(trajectory: Trajectory, robot_name: str, engine_name: str, width: int = 320,
+            height: int = 240, fps: float = 8.0, camera: str = "front") -> Playback:
+    """Play a sign on an engine from the robot's rest pose and back, rendering frames."""
+    robot = get_robot(robot_name)
+    traj = trajectory.for_robot(robot)
+    rest = robot.pose("neutral")
+    lead = 0.6
+    times = np.concatenate([[0.0], traj.times + lead, [traj.times[-1] + 2 * lead]])
+    positions = np.vstack([rest, traj.positions, rest])
+    full = Trajectory(times, positions, traj.joint_names)
+    with make_engine(engine_name) as engine:
+        engine.load(robot)
+        return play(engine, full, camera=robot.camera(camera), fps=fps, width=width,
+                    height=height, settle=0.2)
