@@ -18,8 +18,27 @@ from sklearn.neighbors import KNeighborsClassifier, NearestCentroid
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 
+def example_histograms(seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Three gestures as noisy 18-bin direction histograms (each row sums to 1), for the
+    conformance check: a small problem in the recognisers' real input shape."""
+    rng = np.random.default_rng(seed)
+    peaks = {"right": 0, "up": 4.5, "down": 13.5}
+    bins = np.arange(18)
+    rows, labels = [], []
+    for name, peak in peaks.items():
+        distance = np.minimum(np.abs(bins - peak), 18 - np.abs(bins - peak))
+        shape = np.exp(-0.5 * distance**2)
+        for _ in range(15):
+            h = np.clip(shape + rng.normal(0.0, 0.15, 18), 0.0, None)
+            rows.append(h / h.sum())
+            labels.append(name)
+    return np.array(rows), np.array(labels)
+
+
 class NearestMeanClassifier(ClassifierMixin, BaseEstimator):
     """One mean per class; predict the class of the nearest mean (Euclidean)."""
+
+    example_data = staticmethod(example_histograms)
 
     def fit(self, X: np.ndarray, y: np.ndarray) -> NearestMeanClassifier:
         X, y = validate_data(self, X, y)
@@ -41,6 +60,8 @@ class NearestMeanClassifier(ClassifierMixin, BaseEstimator):
 
 class OneNearestNeighbour(ClassifierMixin, BaseEstimator):
     """The class of the single nearest training sample (Euclidean)."""
+
+    example_data = staticmethod(example_histograms)
 
     def fit(self, X: np.ndarray, y: np.ndarray) -> OneNearestNeighbour:
         X, y = validate_data(self, X, y)

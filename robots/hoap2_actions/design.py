@@ -107,14 +107,14 @@ ACTIONS: dict[str, Keyframes] = {
     # right hand (holding a phone) to the ear, head turned to it, kept there to talk
     "making_phone_call": [(0.0, {}),
                           (1.0, {"RARM_JOINT1": 20.0, "RARM_JOINT2": 55.0, "RARM_JOINT3": -60.0,
-                                 "RARM_JOINT4": 130.0, "RARM_JOINT5": 60.0,
+                                 "RARM_JOINT4": 130.0, "RARM_JOINT5": 55.0,
                                  "HEAD_JOINT0": -15.0, "HEAD_JOINT1": 10.0}),
                           (3.0, {"HEAD_JOINT0": -10.0}),
                           (4.0, {"RARM_JOINT1": 0.0, "RARM_JOINT2": REST, "RARM_JOINT3": 0.0,
                                  "RARM_JOINT4": REST, "RARM_JOINT5": 0.0,
                                  "HEAD_JOINT0": 0.0, "HEAD_JOINT1": 0.0})],
     # fists up in guard, right punch, left punch, then a front kick with the right leg
-    "martial_art": [(0.0, {}), (0.7, {**_GUARD, "RARM_JOINT5": 90.0, "LARM_JOINT5": 90.0}),
+    "martial_art": [(0.0, {}), (0.7, {**_GUARD, "RARM_JOINT5": 55.0, "LARM_JOINT5": 55.0}),
                     (1.1, _PUNCH_R), (1.5, _GUARD), (1.9, _PUNCH_L), (2.3, _GUARD),
                     (2.9, {"RLEG_JOINT3": 70.0, "RLEG_JOINT4": 90.0, "RLEG_JOINT5": 0.0}),
                     (3.3, {"RLEG_JOINT3": 80.0, "RLEG_JOINT4": 5.0}),
@@ -135,6 +135,11 @@ def keyframe_trajectory(robot: Robot, keyframes: Keyframes) -> Trajectory:
     for t, values in keyframes:
         q = robot.vector({k: neutral[index[k]] if v is REST else float(np.radians(v))
                           for k, v in values.items()}, q)
+        outside = np.flatnonzero((q < robot.lower) | (q > robot.upper))
+        if outside.size:
+            name = robot.joint_names[outside[0]]
+            raise ValueError(f"keyframe at {t} s: {name} = {np.degrees(q[outside[0]]):.1f}° "
+                             "is outside its limits")
         frames.append((t, q.copy()))
     return Trajectory.from_keyframes(robot, frames).resampled(RATE)
 
