@@ -58,12 +58,7 @@ def cmd_list(args: argparse.Namespace) -> int:
         print(json.dumps(info))
         return 0
     console = Console()
-    table = Table(title="engines")
-    table.add_column("engine")
-    table.add_column("status")
-    for name, item in info["engines"].items():
-        table.add_row(name, "ok" if item["ok"] else f"[red]{item['error']}")
-    console.print(table)
+    console.print(_status_table("engine", info["engines"]))
     table = Table(title="robots")
     for col in ("robot", "joints", "poses", "cameras", "what"):
         table.add_column(col)
@@ -71,13 +66,18 @@ def cmd_list(args: argparse.Namespace) -> int:
         table.add_row(name, str(item["joints"]), ", ".join(item["poses"]),
                       ", ".join(item["cameras"]), item["summary"])
     console.print(table)
-    table = Table(title="scenarios")
-    table.add_column("scenario")
-    table.add_column("status")
-    for name, item in info["scenarios"].items():
-        table.add_row(name, "ok" if item["ok"] else f"[red]{item['error']}")
-    console.print(table)
+    console.print(_status_table("scenario", info["scenarios"]))
     return 0
+
+
+def _status_table(kind: str, items: dict[str, dict]) -> Table:
+    """Names and whether each imports (else the reason), for lazily registered things."""
+    table = Table(title=f"{kind}s")
+    table.add_column(kind)
+    table.add_column("status")
+    for name, item in items.items():
+        table.add_row(name, "ok" if item["ok"] else f"[red]{item['error']}")
+    return table
 
 
 def cmd_render(args: argparse.Namespace) -> int:
