@@ -31,6 +31,7 @@ from scenarios.rps_fairplay import FairPlaySettings, league
 from scenarios.rps_recognition import (
     UpdateSettings,
     Windows,
+    folder_windows,
     interferences,
     occlusion_table,
     subject_windows,
@@ -62,6 +63,7 @@ class RPSMatchConfig:
     seed: int = 0
     emg_dataset: Literal["synthetic", "roshambo"] = "synthetic"
     data_dir: str | None = None
+    recordings: str | None = None  # a folder written by `hri data rps`, instead of new subjects
     engine: str = field(default="mujoco", metadata={"choices": ("mujoco", "pybullet")})
     train_subjects: int = 10
     test_subjects: int = 2
@@ -106,8 +108,13 @@ def _recognition(config: RPSMatchConfig, events: Events, rng: np.random.Generato
                  result: Result, tick) -> tuple[FusionEnsemble, Windows]:
     kalman = KalmanSettings(config.kalman_q, config.kalman_r)
     people = make_subjects(config.train_subjects + config.test_subjects, rng)
-    events.log(f"recording {len(people)} synthetic subjects, {config.seconds:g} s per gesture")
-    data = subject_windows(people, config.seconds, kalman, rng, tick)
+    if config.recordings:
+        events.log(f"reading Leap + Myo recordings from {config.recordings}")
+        data = folder_windows(config.recordings, len(people), kalman, tick)
+    else:
+        events.log(f"recording {len(people)} synthetic subjects, "
+                   f"{config.seconds:g} s per gesture")
+        data = subject_windows(people, config.seconds, kalman, rng, tick)
     is_train = data.subject <= config.train_subjects
     train, test = data.take(is_train), data.take(~is_train)
     base = FusionEnsemble(config.knn_neighbors, config.cnn_epochs, config.cnn_width,

@@ -14,14 +14,24 @@ import copy
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
-from performers.rps import RPSSubject, make_subject, make_subjects, record_session
+from common.errors import UserError
+from performers.rps import (
+    GESTURES,
+    RPSSubject,
+    make_subject,
+    make_subjects,
+    record_session,
+)
 from recognizers.angle_knn import AngleKNN
 from recognizers.fusion_ensemble import FusionEnsemble
 from recognizers.rps_windows import KalmanSettings, fused_windows, roll_channels, split_fused
 from recognizers.updating import UpdatingModule
+from sensors.leap import read_leap
+from sensors.myo import read_myo_csv
 
 
 @dataclass
@@ -40,19 +50,49 @@ class Windows:
         return Windows(X, self.y, self.subject, self.position)
 
 
+def _windows(leap: list, myo, gesture: str, subject: int, kalman: KalmanSettings,
+             size: int, step: int) -> Windows:
+    X = fused_windows(leap, myo, kalman, size, step)
+    n = len(X)
+    return Windows(X, np.full(n, gesture), np.full(n, subject), np.arange(n) / max(n - 1, 1))
+
+
+def _joined(parts: list[Windows]) -> Windows:
+    return Windows(*(np.concatenate([getattr(p, f) for p in parts])
+                     for f in ("X", "y", "subject", "position")))
+
+
 def subject_windows(subjects: list[RPSSubject], seconds: float, kalman: KalmanSettings,
                     rng: np.random.Generator, tick: Callable[[], None] = lambda: None,
                     size: int = 100, step: int = 50) -> Windows:
+    """Synthetic subjects perform every gesture; their streams become fused windows."""
     parts = []
     for subject in subjects:
-        for rec in record_session(subject, seconds, rng):
-            X = fused_windows(rec.leap, rec.myo, kalman, size, step)
-            n = len(X)
-            parts.append(Windows(X, np.full(n, rec.gesture), np.full(n, subject.id),
-                                 np.arange(n) / max(n - 1, 1)))
+        parts += [_windows(rec.leap, rec.myo, rec.gesture, subject.id, kalman, size, step)
+                  for rec in record_session(subject, seconds, rng)]
         tick()
-    return Windows(*(np.concatenate([getattr(p, f) for p in parts])
-                     for f in ("X", "y", "subject", "position")))
+    return _joined(parts)
+
+
+def folder_windows(folder: str | Path, n_subjects: int, kalman: KalmanSettings,
+                   tick: Callable[[], None] = lambda: None, size: int = 100,
+                   step: int = 50) -> Windows:
+    """The first `n_subjects` of a folder in the layout `hri data rps` writes:
+    `subjectNN/<gesture>.leap.jsonl` and `<gesture>.myo.csv` for rock, paper and
+    scissors (real recordings in that layout work alike). Subjects are numbered 1..n."""
+    folder = Path(folder)
+    subjects = sorted(p for p in folder.glob("subject*") if p.is_dir())[:n_subjects]
+    if len(subjects) < n_subjects:
+        raise UserError(f"{folder}: {len(subjects)} subjectNN folders, need {n_subjects} "
+                        "(train_subjects + test_subjects; write them with hri data rps)")
+    parts = []
+    for number, path in enumerate(subjects, start=1):
+        for gesture in GESTURES:
+            leap = read_leap(path / f"{gesture}.leap.jsonl")
+            parts.append(_windows(leap, read_myo_csv(path / f"{gesture}.myo.csv"), gesture,
+                                  number, kalman, size, step))
+        tick()
+    return _joined(parts)
 
 
 def _timed(fn: Callable[[], object]) -> tuple[object, float]:

@@ -9,7 +9,9 @@ import torch
 import scenarios
 from common.errors import UserError
 from console.cli import main
+from recognizers.rps_windows import KalmanSettings
 from scenarios.events import Recorder
+from scenarios.rps_recognition import folder_windows
 from scenarios.rps_robot import RobotHand
 from sensors.leap import read_leap
 from sensors.myo import read_myo_csv
@@ -94,13 +96,18 @@ def test_uhand_shows_the_chosen_gesture(engine):
 
 
 def test_hri_data_rps_writes_readable_real_formats(tmp_path, capsys):
-    code = main(["data", "rps", "--subjects", "2", "--seconds", "0.5", "--seed", "1",
+    code = main(["data", "rps", "--subjects", "2", "--seconds", "0.6", "--seed", "1",
                  "--out", str(tmp_path)])
     assert code == 0
     for gesture in ("rock", "paper", "scissors"):
         frames = read_leap(tmp_path / "subject02" / f"{gesture}.leap.jsonl")
         myo = read_myo_csv(tmp_path / "subject02" / f"{gesture}.myo.csv")
-        assert len(myo.emg) == 100 and 40 < len(frames) <= 57
+        assert len(myo.emg) == 120 and 50 < len(frames) <= 69
     assert (tmp_path / "subjects.json").exists()
+    windows = folder_windows(tmp_path, 2, KalmanSettings())  # the scenario's --recordings
+    assert sorted(set(windows.y)) == ["paper", "rock", "scissors"]
+    assert set(windows.subject) == {1, 2} and windows.X.shape[1] == 815
+    with pytest.raises(UserError, match="need 3"):
+        folder_windows(tmp_path, 3, KalmanSettings())
     assert main(["data", "rps", "--subjects", "0", "--out", str(tmp_path)]) == 2
     assert "--subjects must be at least 1" in capsys.readouterr().err
