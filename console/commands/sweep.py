@@ -29,7 +29,7 @@ from scenarios.sweeps.sweep_dir import open_sweep
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("sweep", help="run a grid of configs as independent, resumable runs",
-                       description=__doc__.splitlines()[0])
+                       description=__doc__.splitlines()[0], allow_abbrev=False)
     p.add_argument("scenario", help="one of: " + ", ".join(scenarios.names()))
     p.add_argument("--out", required=True, help="sweep directory (re-use it to resume)")
     p.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2",

@@ -1,0 +1,102 @@
+"""Executors: the same jobs give the same ordered results on serial, local and Dask;
+job errors come back as text; a job whose worker dies is retried, up to a limit."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+import sweep_jobs
+
+from scenarios.events import Cancelled, Recorder
+from scenarios.sweeps import Job, JobFailed, make_executor, map_jobs
+
+distributed = pytest.importorskip("distributed")
+
+
+@pytest.fixture(scope="module")
+def local():
+    with make_executor("local", workers=2) as executor:
+        yield executor
+
+
+@pytest.fixture(scope="module")
+def dask_local_cluster():
+    with make_executor("dask", workers=2) as executor:
+        yield executor
+
+
+@pytest.mark.parametrize("name", ["serial", "local", "dask"])
+def test_map_jobs_returns_results_in_order_and_forwards_progress(name, request):
+    fixture = {"local": "local", "dask": "dask_local_cluster"}.get(name)
+    executor = request.getfixturevalue(fixture) if fixture else make_executor("serial")
+    assert map_jobs(executor, sweep_jobs.square, [(i,) for i in range(7)]) == [
+        i * i for i in range(7)]
+    events = Recorder()
+    pids = map_jobs(executor, sweep_jobs.report_progress, [(3,), (3,)], events, label="fold")
+    assert events.progress_calls[-1][:2] == (2.0, 2)
+    assert any(label.startswith("fold 1: step") for _, _, label in events.progress_calls)
+    assert events.logs.count("[fold 0] hello from the worker") == 1
+    if name == "serial":
+        assert set(pids) == {os.getpid()}
+    else:
+        assert os.getpid() not in pids
+
+
+def test_dask_workers_do_not_trim_malloc(dask_local_cluster):
+    """MALLOC_TRIM_THRESHOLD_ (set by Dask's nanny) made torch 60-75 % slower here."""
+    env = dask_local_cluster._client.run(os.environ.get, "MALLOC_TRIM_THRESHOLD_")
+    assert set(env.values()) == {None} and dask_local_cluster.notes == []
+    threads = dask_local_cluster._client.run(os.environ.get, "OMP_NUM_THREADS")
+    assert set(threads.values()) == {"1"}
+
+
+@pytest.mark.parametrize("fixture", ["local", "dask_local_cluster"])
+def test_job_error_is_returned_as_text_not_retried(fixture, request):
+    executor = request.getfixturevalue(fixture)
+    jobs = [Job(sweep_jobs.square, (3,)), Job(sweep_jobs.fail, ("bad value 42",))]
+    outcomes = {o.index: o for o in executor.run(jobs)}
+    assert outcomes[0].ok and outcomes[0].value == 9
+    assert not outcomes[1].ok and "ValueError: bad value 42" in outcomes[1].error
+    assert outcomes[1].attempts == 1 and not outcomes[1].lost
+    with pytest.raises(JobFailed, match="bad value 42"):
+        map_jobs(executor, sweep_jobs.fail, [("bad value 42",)])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("fixture", ["local", "dask_local_cluster"])
+def test_killed_worker_means_that_job_is_retried(fixture, request, tmp_path):
+    executor = request.getfixturevalue(fixture)
+    jobs = [Job(sweep_jobs.die_once, (str(tmp_path / "marker"), 5)),
+            *(Job(sweep_jobs.square, (i,)) for i in range(4))]
+    outcomes = {o.index: o for o in executor.run(jobs)}
+    assert all(o.ok for o in outcomes.values()) and len(outcomes) == 5
+    assert outcomes[0].value == 5 and outcomes[0].attempts == 2
+    assert [outcomes[i].value for i in range(1, 5)] == [0, 1, 4, 9]
+
+
+@pytest.mark.slow
+def test_job_that_always_kills_its_worker_fails_alone(local, monkeypatch):
+    monkeypatch.setattr(local, "max_attempts", 2)
+    jobs = [Job(sweep_jobs.die_always), Job(sweep_jobs.square, (6,))]
+    outcomes = {o.index: o for o in local.run(jobs)}
+    assert outcomes[1].ok and outcomes[1].value == 36
+    assert outcomes[0].lost and outcomes[0].attempts == 2 and "died 2 times" in outcomes[0].error
+
+
+def test_cancel_stops_map_jobs():
+    events = Recorder()
+    events.cancel()
+    with pytest.raises(Cancelled):
+        map_jobs(make_executor("serial"), sweep_jobs.report_progress, [(2,), (2,)], events)
+
+
+def test_unknown_executor_and_bad_workers_are_user_errors():
+    from common.errors import UserError
+
+    with pytest.raises(UserError, match="unknown executor 'slurm'"):
+        make_executor("slurm")
+    with pytest.raises(UserError, match="workers must be at least 1"):
+        make_executor("local", workers=0)
+    with pytest.raises(UserError, match="--address is for the dask executor"):
+        make_executor("local", address="tcp://127.0.0.1:1")
