@@ -17,7 +17,7 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from performers.rps_opponents import OPPONENTS, make_opponent
+from performers.rps_opponents import make_opponent
 from scenarios.rps_rl import OUTCOMES, outcome
 
 ENV_ID = "hri/RPSMatch-v0"
@@ -25,18 +25,16 @@ REWARD = {0: 1.0, 1: 0.0, 2: -1.0}
 
 
 class RPSMatchEnv(gymnasium.Env):
-    """Repeated RPS against one of `performers.rps_opponents.OPPONENTS`."""
+    """Repeated RPS against one of `performers.rps_opponents.OPPONENTS` (by name)."""
 
     metadata = {"render_modes": []}
 
     def __init__(self, opponent: str = "uniform", rounds: int = 100, memory: int = 1) -> None:
-        if opponent not in OPPONENTS:
-            make_opponent(opponent, np.random.default_rng())  # raises the UserError
+        self._opponent = make_opponent(opponent, np.random.default_rng(0))  # checks the name
         self.opponent_name, self.rounds, self.memory = opponent, rounds, memory
         self.observation_space = spaces.MultiDiscrete([4] * (2 * memory))
         self.action_space = spaces.Discrete(3)
         self._history: list[tuple[int, int]] = []
-        self._opponent = make_opponent(opponent, np.random.default_rng(0))
 
     def _obs(self) -> np.ndarray:
         last = self._history[-self.memory:]
