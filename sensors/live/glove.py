@@ -83,7 +83,7 @@ def parse_axis_frame(text: str, width: int) -> np.ndarray:
     _, tokens = split_prefix(text)
     if len(tokens) != width:
         raise ValueError(f"expected {width} values, got {len(tokens)}")
-    values = np.array([float(t) for t in tokens])
+    values = np.array(tokens, dtype=float)  # numpy parses the strings: no Python loop
     if not np.isfinite(values).all():
         raise ValueError("NaN or infinite value")
     return values
