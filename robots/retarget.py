@@ -109,6 +109,20 @@ class ArmChain:
         return q
 
 
+def _best(chain: ArmChain, target: np.ndarray, goal: np.ndarray, starts: list[np.ndarray],
+          incumbent: tuple[np.ndarray, float, float] | None) -> tuple[np.ndarray, float, float]:
+    """The solution with the least error (position in m + orientation in rad × 0.05)."""
+    best = incumbent
+    for start in starts:
+        q = chain.solve(target, goal, start)
+        T = chain.tip(q)[0]
+        pe = float(np.linalg.norm(T[:3, 3] - target))
+        re = float(np.degrees(Rotation.from_matrix(goal @ T[:3, :3].T).magnitude()))
+        if best is None or pe + 0.05 * np.radians(re) < best[1] + 0.05 * np.radians(best[2]):
+            best = (q, pe, re)
+    return best
+
+
 @dataclass(frozen=True)
 class Retargeted:
     trajectory: Trajectory
@@ -145,12 +159,15 @@ def retarget(robot: Robot, location: np.ndarray, hand_rotation: Rotation, flexio
     targets = shoulder + location * arm_length
     goals = hand_rotation.as_matrix() @ HAND_IN_LINK.T
     q_arm = q_rest[chain.index]
+    # fallback starts when warm starting gets caught at a joint limit (local minimum)
+    seeds = [robot.pose(p)[chain.index] for p in sorted(robot.poses) if p != rest_pose]
     rows, pos_err, rot_err = [], [], []
     for target, goal in zip(targets, goals, strict=True):
-        q_arm = chain.solve(target, goal, q_arm)
-        T = chain.tip(q_arm)[0]
-        pos_err.append(float(np.linalg.norm(T[:3, 3] - target)))
-        rot_err.append(float(np.degrees(Rotation.from_matrix(goal @ T[:3, :3].T).magnitude())))
+        q_arm, pe, re = _best(chain, target, goal, [q_arm], None)
+        if pe > 0.01 or re > 20.0:
+            q_arm, pe, re = _best(chain, target, goal, seeds, (q_arm, pe, re))
+        pos_err.append(pe)
+        rot_err.append(re)
         rows.append(q_arm)
     q = np.tile(q_rest, (len(keep), 1))
     q[:, chain.index] = np.array(rows)

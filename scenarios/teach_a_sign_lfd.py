@@ -124,3 +124,19 @@ def perform(trajectory: Trajectory, robot_name: str, engine_name: str, width: in
         engine.load(robot)
         return play(engine, full, camera=robot.camera(camera), fps=fps, width=width,
                     height=height, settle=0.2)
+
+
+def default_embedder(seed: int = 0, performers: int = 6) -> tuple[TripletCNN, float]:
+    """A small embedder trained on synthetic performers (all 16 signs), with its open-set
+    threshold calibrated on held-out validation data — what `hri teach` uses when a new
+    library is given no `--model` (deterministic for the seed, about a minute)."""
+    from sklearn.model_selection import train_test_split
+
+    from scenarios.teach_a_sign_data import synthetic_demos
+
+    demos = synthetic_demos(performers, 3, seed)
+    train, val = train_test_split(np.arange(len(demos)), test_size=0.2,
+                                  stratify=demos.labels, random_state=seed)
+    model = TripletCNN(width=8, learning_rate=0.05, max_epochs=40, seed=seed, negative_pool=8)
+    model.fit(demos.images[train], demos.labels[train], demos.images[val], demos.labels[val])
+    return model, calibrate_threshold(model, demos.images[val], demos.labels[val])
