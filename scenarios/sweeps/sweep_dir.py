@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from common.errors import UserError
-from scenarios.sweeps.grid import SEED, Axis, Cell
+from scenarios.sweeps.grid import SEED, Axis, Cell, format_value
 
 MANIFEST = "sweep.json"
 SCHEMA_VERSION = 1
@@ -149,6 +149,24 @@ def read_sweep(path: str | Path) -> dict[str, Any]:
                         f"(this hri reads {SCHEMA_VERSION})")
     manifest["path"] = str(path)
     return manifest
+
+
+def cell_rows(manifest: dict[str, Any]) -> list[dict[str, Any]]:
+    """One flat row per cell, for a table view: grid values, status, attempts, worker, the
+    key metric (if the scenario names one) and `run_dir`, the absolute path to open."""
+    key = manifest.get("key_metric", "")
+    rows = []
+    for cell in manifest["cells"]:
+        row: dict[str, Any] = {k: format_value(v) for k, v in cell["values"].items()}
+        row.update(status=cell["status"], attempts=cell["attempts"], worker=cell["worker"])
+        if key:
+            row[key] = cell.get("metrics", {}).get(key)
+        row["wall_time_s"] = cell.get("metrics", {}).get("wall_time_s")
+        row["run_dir"] = (str(Path(manifest["path"]) / cell["run_dir"])
+                          if cell.get("run_dir") else "")
+        row["error"] = cell["error"].splitlines()[-1] if cell.get("error") else ""
+        rows.append(row)
+    return rows
 
 
 def list_sweeps(parent: str | Path) -> list[dict[str, Any]]:

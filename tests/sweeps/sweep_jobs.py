@@ -42,3 +42,27 @@ def die_once(marker: str, value: int) -> int:
 def die_always() -> None:
     time.sleep(0.2)
     os.kill(os.getpid(), signal.SIGKILL)
+
+
+def fit_fold(held_out: int, seed: int) -> dict:
+    """A leave-one-class-out fold in miniature: the real TripletCNN, tiny data and budget.
+
+    Returns the weights and the loss history as numpy arrays, to compare bit for bit.
+    """
+    import numpy as np
+
+    from recognizers.triplet_cnn import TripletCNN
+
+    rng = np.random.default_rng(seed)
+    classes = 5
+    prototypes = rng.normal(size=(classes, 12, 50)).astype(np.float32)
+    X = np.concatenate([p + 0.3 * rng.normal(size=(6, 12, 50)) for p in prototypes])
+    y = np.repeat([f"sign{c}" for c in range(classes)], 6)
+    keep = y != f"sign{held_out}"
+    model = TripletCNN(width=2, embedding_dim=8, batch_size=16, max_epochs=3,
+                       learning_rate=0.05, seed=seed)
+    events = job_events()
+    model.fit(X[keep], y[keep], progress=lambda e, t, _: events.progress(e, t, "epoch"),
+              cancelled=events.check_cancelled)
+    weights = {k: v.detach().numpy().copy() for k, v in model.model_.state_dict().items()}
+    return {"weights": weights, "val_loss": np.array(model.history_["val_loss"])}

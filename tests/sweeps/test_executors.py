@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 
+import numpy as np
 import pytest
 import sweep_jobs
 
@@ -41,6 +42,19 @@ def test_map_jobs_returns_results_in_order_and_forwards_progress(name, request):
         assert set(pids) == {os.getpid()}
     else:
         assert os.getpid() not in pids
+
+
+@pytest.mark.slow
+def test_folds_as_jobs_give_the_serial_weights_bit_for_bit(local, dask_local_cluster):
+    """A scenario's folds on a pool or a cluster: same seed → the serial run's numbers."""
+    folds = [(held_out, 3) for held_out in range(3)]
+    serial = map_jobs(make_executor("serial"), sweep_jobs.fit_fold, folds)
+    for executor in (local, dask_local_cluster):
+        parallel = map_jobs(executor, sweep_jobs.fit_fold, folds)
+        for a, b in zip(serial, parallel, strict=True):
+            assert np.array_equal(a["val_loss"], b["val_loss"])
+            assert all(np.array_equal(a["weights"][k], b["weights"][k]) for k in a["weights"])
+    assert not np.array_equal(serial[0]["val_loss"], serial[1]["val_loss"])
 
 
 def test_dask_workers_do_not_trim_malloc(dask_local_cluster):

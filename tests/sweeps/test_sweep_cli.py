@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pytest
 
+from common.errors import UserError
 from console.cli import main
 
 GRID = ["robot-gallery", "--grid", "width=32,48", "--robots", "uhand", "--height", "24"]
@@ -61,6 +62,24 @@ def test_local_sweep_summary_has_every_cell(local_sweep):
             cell["values"]["width"], cell["values"]["seed"])
         assert results["metrics"]["parity.uhand.max_diff_deg"] == cell["metrics"][
             "parity.uhand.max_diff_deg"]
+
+
+def test_list_sweeps_and_cell_rows_for_the_runs_screen(local_sweep, tmp_path):
+    from scenarios.sweeps.sweep_dir import cell_rows, list_sweeps, read_sweep
+
+    (local_sweep.parent / "not-a-sweep").mkdir(exist_ok=True)
+    (local_sweep.parent / "broken").mkdir(exist_ok=True)
+    (local_sweep.parent / "broken" / "sweep.json").write_text("{")
+    sweeps = list_sweeps(local_sweep.parent)
+    assert [s["path"] for s in sweeps] == [str(local_sweep)]
+    assert sweeps[0]["counts"] == {"ok": 4} and sweeps[0]["scenario"] == "robot-gallery"
+    rows = cell_rows(read_sweep(local_sweep))
+    assert [(r["width"], r["seed"], r["status"]) for r in rows] == [
+        ("32", "0", "ok"), ("32", "1", "ok"), ("48", "0", "ok"), ("48", "1", "ok")]
+    assert all(Path(r["run_dir"], "results.json").is_file() for r in rows)
+    with pytest.raises(UserError, match="not valid JSON"):
+        read_sweep(local_sweep.parent / "broken")
+    assert list_sweeps(tmp_path / "missing") == []
 
 
 def test_rerunning_a_finished_sweep_runs_nothing(local_sweep, capsys):
