@@ -32,8 +32,9 @@ class AngleKNN(ClassifierMixin, BaseEstimator):
             raise UserError(f"k-NN training angles: {exc}") from None
         self.pipeline_ = make_pipeline(
             SimpleImputer(strategy="mean"),
-            # brute force: one window against a few thousand 15-D points beats a tree
-            KNeighborsClassifier(self.n_neighbors, algorithm="brute"))
+            # a k-d tree query is single-threaded; brute force goes through OpenMP, whose
+            # thread hand-off cost up to 250 ms per window on busy shared cores
+            KNeighborsClassifier(self.n_neighbors, algorithm="kd_tree"))
         self.pipeline_.fit(X, y)
         self.classes_ = self.pipeline_.classes_
         return self
