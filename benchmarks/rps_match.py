@@ -22,6 +22,7 @@ import time
 sys.path = [p for p in sys.path
             if os.path.abspath(p or ".") != os.path.dirname(os.path.abspath(__file__))]
 os.environ.setdefault("MUJOCO_GL", "egl")
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # as `make bench` runs it
 
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
