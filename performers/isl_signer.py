@@ -126,7 +126,7 @@ IK_TABLE_VERSION = 1  # bump when the signer's arms, CHEST or the weights change
 
 
 @cache
-def _reach_table() -> RegularGridInterpolator:
+def reach_table() -> RegularGridInterpolator:
     """The right arm's inverse-kinematics table (see `_solve_reach_table`), kept in the
     user cache folder after the first process that needed it (a plain .npy, no pickle)."""
     path = cache_dir() / f"isl-signer-ik-v{IK_TABLE_VERSION}.npy"
@@ -186,7 +186,7 @@ def arm_path(gesture: Gesture, side: str, performer: Performer) -> np.ndarray:
     up = targets[:, 2] - CHEST[2]
     points = np.stack([np.clip(lateral, GRID_LATERAL[0], GRID_LATERAL[-1]),
                        np.clip(up, GRID_UP[0], GRID_UP[-1])], axis=1)
-    return _reach_table()(points)
+    return reach_table()(points)
 
 
 def _ease(u: np.ndarray) -> np.ndarray:

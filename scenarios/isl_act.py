@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from common.errors import UserError
-from performers.isl_gestures import PAPER_GESTURES
+from performers.isl_gestures import NAMES, PAPER_GESTURES, gesture
 from performers.isl_signer import ILLUMINATIONS
 from performers.isl_videos import VideoSetSpec
 from recognizers.isl_model import CLASSIFIERS, IslModel
@@ -42,6 +42,8 @@ class IslActConfig:
     height: int = field(default=240, metadata={"help": "video height (pixels)"})
     fps: float = field(default=15.0, metadata={"help": "video frame rate"})
     duration: float = field(default=2.0, metadata={"help": "seconds per sign at speed 1"})
+    gestures: tuple[str, ...] = field(default=NAMES, metadata={
+        "help": "the gesture classes (a subset of the 20) for synthetic videos"})
     bins: int = field(default=18, metadata={"choices": (18, 36),
                                             "help": "direction histogram bins"})
     cell_width: int = field(default=60, metadata={"help": "grid cell width (pixels)"})
@@ -65,13 +67,18 @@ class IslActConfig:
         if self.per_gesture < 2 or self.performers < 2:
             raise UserError("per_gesture and performers must be at least 2 "
                             "(a performer is held out for testing)")
+        for name in self.gestures:
+            gesture(name)
+        if len(set(self.gestures)) < 2:
+            raise UserError("gestures: at least two different gestures are needed")
         if self.width < self.cell_width or self.height < self.cell_height:
             raise UserError(f"a {self.width}×{self.height} video holds no "
                             f"{self.cell_width}×{self.cell_height} grid cell")
 
     def video_spec(self) -> VideoSetSpec:
         return VideoSetSpec(self.per_gesture, self.seed, self.engine, self.width, self.height,
-                            self.fps, self.duration, self.performers, tuple(ILLUMINATIONS))
+                            self.fps, self.duration, self.performers, tuple(ILLUMINATIONS),
+                            self.gestures)
 
     def features(self, flow: str | None = None) -> OrientationHistogramFeatures:
         return OrientationHistogramFeatures(self.bins, self.cell_width, self.cell_height,
@@ -190,7 +197,7 @@ def _demo(config: IslActConfig, videos: VideoSet, X: np.ndarray, pred: np.ndarra
 
 
 def _quick() -> dict:
-    return {"per_gesture": 4, "performers": 4, "fps": 10.0, "demo_videos": 2}
+    return {"per_gesture": 4, "performers": 4, "fps": 8.0, "demo_videos": 2}
 
 
 SCENARIO = Scenario(

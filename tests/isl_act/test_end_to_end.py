@@ -1,0 +1,133 @@
+"""The quick preset end to end, lighting invariance, and the `hri` commands."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+import pytest
+
+import scenarios
+from console.cli import main
+from engines import make_engine
+from performers.isl_gestures import gesture
+from performers.isl_signer import SIGNER, make_performers, perform
+from recognizers.isl_model import load_model
+from robots import get_robot
+from scenarios.events import Recorder
+from sensors.video import write_video
+
+pytestmark = pytest.mark.slow
+FLOOR = 0.75  # held-out-performer accuracy the quick preset must reach (the paper: ~0.90)
+
+
+@pytest.fixture(scope="module")
+def quick(isl_cache):
+    scenario = scenarios.get("isl-act")
+    config = scenario.make_config("quick")
+    events = Recorder()
+    return config, scenario.run(config, events), events
+
+
+@pytest.fixture(scope="module")
+def quick_model(quick, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("model")
+    for name, data in quick[1].files.items():
+        if name.startswith("model/"):
+            (folder / name.split("/", 1)[1]).write_bytes(data)
+    return folder
+
+
+def test_quick_preset_reaches_the_floor_and_the_papers_patterns(quick):
+    config, result, events = quick
+    m = result.metrics
+    for key in ("accuracy", "accuracy.18bins", "accuracy.36bins", "accuracy.1nn",
+                "accuracy.illumination_held_out"):
+        assert 0.0 <= m[key] <= 1.0, key
+    assert m["accuracy"] >= FLOOR
+    assert m["accuracy.illumination_held_out"] >= FLOOR
+    assert m["accuracy.farneback"] > m["accuracy.block"]  # dense flow serves better
+    assert m["accuracy"] >= m["accuracy.1nn"]  # the class mean averages performers out
+    confusion = result.tables["confusion"]
+    assert len(confusion) == 20 and sum(sum(v for k, v in row.items() if k != "true")
+                                        for row in confusion) == 80
+    assert {r["bins"] for r in result.tables["bins_18_vs_36"]} == {18, 36}
+    assert {r["performer"] for r in result.tables["by_performer"]} == {"p0", "p1", "p2", "p3"}
+    assert len(result.figures["feature_space"].series) == 21  # 20 gestures + their means
+    demo = result.tables["demo"]
+    assert len(demo) == config.demo_videos
+    assert any(k.startswith("demo0_1_hoap2_") for k in result.frames)
+    assert events.progress_calls and "accuracy" in events.tables
+
+
+TINY = {"gestures": ("go", "sweep", "shoot", "quiet_down"), "per_gesture": 2,
+        "performers": 2, "fps": 6.0, "width": 240, "height": 180, "demo_videos": 1}
+
+
+def test_same_seed_same_run(isl_cache, tmp_path):
+    """The whole chain (render → video files → features → protocols) twice from nothing:
+    the same numbers. A tiny config, the quick preset's code path."""
+    scenario = scenarios.get("isl-act")
+    results = []
+    for run in range(2):
+        os.environ["HRI_CACHE_DIR"] = str(tmp_path / f"cache{run}")  # render both times
+        try:
+            results.append(scenario.run(scenario.make_config(overrides=TINY), Recorder()))
+        finally:
+            os.environ["HRI_CACHE_DIR"] = str(isl_cache)
+    assert results[0].metrics == results[1].metrics
+    assert results[0].tables["confusion"] == results[1].tables["confusion"]
+    other = scenario.run(scenario.make_config(overrides={**TINY, "seed": 1}), Recorder())
+    assert other.tables["demo"] != results[0].tables["demo"] or \
+        other.metrics != results[0].metrics  # another seed, other videos
+
+
+def test_one_gesture_under_two_lights_is_one_class(quick, quick_model):
+    model = load_model(quick_model)
+    newcomer = make_performers(5, seed=quick[0].seed)[4]  # not among the quick set's four
+    predictions = []
+    with make_engine("mujoco") as engine:
+        engine.load(get_robot(SIGNER))
+        for light in ("bright", "dim"):
+            video = perform(engine, gesture("go"), newcomer, light, np.random.default_rng(3),
+                            fps=quick[0].fps)
+            predictions.append(model.predict_video(video).gesture)
+    assert predictions == ["go", "go"]
+
+
+def test_hri_classify_with_a_model(quick_model, tmp_path, capsys):
+    newcomer = make_performers(5, seed=0)[4]
+    with make_engine("mujoco") as engine:
+        engine.load(get_robot(SIGNER))
+        video = perform(engine, gesture("go"), newcomer, "side",
+                        np.random.default_rng(1), 640, 480, fps=8.0)
+    path = tmp_path / "sign.avi"
+    write_video(path, video, 8.0)
+    assert main(["--json", "classify", "--video", str(path), "--model", str(quick_model)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["gesture"] == "go" and out["action"] == "walking"  # 640×480 → 320×240
+    assert out["distance"] == min(out["distances"].values())
+    (tmp_path / "bad.mp4").write_bytes(b"nothing")
+    assert main(["classify", "--video", str(tmp_path / "bad.mp4"),
+                 "--model", str(quick_model)]) == 2
+    assert "bad.mp4" in capsys.readouterr().err
+    assert main(["classify", "--video", str(path), "--model", str(tmp_path)]) == 2
+
+
+def test_hri_act_saves_frames_and_motion(tmp_path, capsys):
+    assert main(["act", "--gesture", "go", "--engine", "mujoco", "--out", str(tmp_path),
+                 "--frames", "3"]) == 0
+    assert "WALKING" in capsys.readouterr().out
+    assert len(list((tmp_path / "frames").glob("*.png"))) == 3
+    assert (tmp_path / "walking.csv").is_file() and (tmp_path / "walking.measured.csv").is_file()
+    assert main(["act", "--gesture", "moonwalk", "--engine", "mujoco",
+                 "--out", str(tmp_path)]) == 2
+
+
+def test_hri_data_isl_video(isl_cache, tmp_path, capsys):
+    assert main(["data", "isl-video", "--per-gesture", "1", "--performers", "1",
+                 "--gestures", "go", "--width", "160", "--height", "120", "--fps", "6",
+                 "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "manifest.csv").is_file() and list((tmp_path / "go").glob("*.mp4"))
+    assert main(["data", "isl-video", "--gestures", "nope", "--out", str(tmp_path)]) == 2
