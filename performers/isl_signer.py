@@ -97,7 +97,7 @@ def _arm_chain(side: str) -> Robot:
     """The signer cut down to the joints between its root and one wrist.
 
     Forward kinematics of this chain (8 joints) is five times cheaper than of the whole
-    32-joint signer, which makes the inverse kinematics of a whole data set take seconds.
+    32-joint signer, which is what solving the inverse-kinematics table costs.
     """
     robot = _signer()
     by_child = {j.child: j for j in robot.joints}
@@ -120,8 +120,6 @@ def _base_pose(robot: Robot, gesture: Gesture) -> np.ndarray:
 # the right hand's reachable frontal plane, sampled for the inverse kinematics table
 GRID_LATERAL = np.arange(-0.42, 0.3201, 0.025)
 GRID_UP = np.arange(-0.30, 0.3001, 0.025)
-
-
 IK_TABLE_VERSION = 1  # bump when the signer's arms, CHEST or the weights change
 
 
@@ -133,8 +131,11 @@ def reach_table() -> RegularGridInterpolator:
     shape = (len(GRID_LATERAL), len(GRID_UP), len(ARM))
     table = None
     if path.is_file():
-        table = np.load(path, allow_pickle=False)
-    if table is None or table.shape != shape:
+        try:
+            table = np.load(path, allow_pickle=False)
+        except (OSError, ValueError):
+            table = None  # a damaged cache file is solved again, not trusted
+    if table is None or table.shape != shape or not np.all(np.isfinite(table)):
         table = _solve_reach_table()
         path.parent.mkdir(parents=True, exist_ok=True)
         partial = path.with_name(path.name + ".partial.npy")
