@@ -20,6 +20,7 @@ from typing import Literal
 
 import numpy as np
 
+from common.errors import UserError
 from common.settings import data_dir
 from performers.rps import make_subjects
 from recognizers.emg_cnn import EmgCNN
@@ -98,6 +99,19 @@ class RPSMatchConfig:
     def __post_init__(self) -> None:
         for ratio in (*self.rl_ratios, self.robot_ratio):
             parse_ratio(ratio)
+        at_least = {"train_subjects": 1, "test_subjects": 1, "cnn_epochs": 1, "eta": 1,
+                    "league_rounds": 1, "league_memory": 1, "robot_rounds": 0,
+                    "rl_eval_rounds": 1, "frame_size": 16}
+        for name, low in at_least.items():
+            if getattr(self, name) < low:
+                raise UserError(f"field {name!r} must be at least {low}, "
+                                f"got {getattr(self, name)}")
+        if self.seconds < 1.0:
+            raise UserError(f"field 'seconds' must be at least 1 (two windows), got "
+                            f"{self.seconds}")
+        if not self.rl_epochs or min(self.rl_epochs) < 1 or not self.rl_ratios:
+            raise UserError("fields 'rl_epochs' and 'rl_ratios' need at least one positive "
+                            "entry each")
 
 
 def _ratio_key(ratio: str) -> str:

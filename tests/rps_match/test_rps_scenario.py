@@ -79,6 +79,10 @@ def test_roshambo_without_a_data_folder_is_a_user_error(monkeypatch, tmp_path):
         scenario.make_config(overrides={"emg_dataset": "kinect"})
     with pytest.raises(UserError, match="win:draw:lose"):
         scenario.make_config(overrides={"rl_ratios": "3-1-0"})
+    with pytest.raises(UserError, match="'test_subjects' must be at least 1"):
+        scenario.make_config(overrides={"test_subjects": 0})
+    with pytest.raises(UserError, match="'seconds' must be at least 1"):
+        scenario.make_config(overrides={"seconds": 0.2})
 
 
 def _finger_pixels(rgb: np.ndarray) -> int:
