@@ -95,7 +95,8 @@ def run(config: IslActConfig, events: Events) -> Result:
         events.log(f"{len(videos.entries)} synthetic videos in {videos.folder}")
     y, performers, lights = videos.labels, videos.performers, videos.illuminations
     classes = sorted(set(y.tolist()))
-    lookup = load_lookup(config.lookup, tuple(classes))
+    lookup = load_lookup(config.lookup, required=tuple(classes),
+                         known=None if config.data_dir else NAMES)
     if len(np.unique(performers)) < 2:
         raise UserError("the videos have a single performer: nothing to hold out")
 

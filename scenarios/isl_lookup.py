@@ -30,12 +30,13 @@ def default_lookup_path() -> Path:
     return Path(str(resources.files("scenarios").joinpath("isl_actions.toml")))
 
 
-def load_lookup(path: str | Path | None = None, gestures: tuple[str, ...] | None = None
-                ) -> dict[str, str]:
+def load_lookup(path: str | Path | None = None, required: tuple[str, ...] = (),
+                known: tuple[str, ...] | None = None) -> dict[str, str]:
     """`{gesture: action}` from a TOML file with an `[actions]` table.
 
-    With `gestures`, every one of them must be mapped (the robot must have something to
-    do for whatever is recognised); keys outside them are reported too.
+    Every gesture in `required` (the classes the recogniser can answer) must be mapped, so
+    the robot always has something to do; with `known`, a key outside it is reported as a
+    typo.
     """
     path = Path(path) if path is not None else default_lookup_path()
     try:
@@ -51,14 +52,14 @@ def load_lookup(path: str | Path | None = None, gestures: tuple[str, ...] | None
         if not isinstance(action, str) or action not in ACTIONS:
             raise UserError(f"{path}: actions.{gesture}: "
                             + choices_message("HOAP-2 action", str(action), ACTIONS))
-    if gestures is not None:
-        unknown = sorted(set(table) - set(gestures))
+    if known is not None:
+        unknown = sorted(set(table) - set(known))
         if unknown:
             raise UserError(f"{path}: actions.{unknown[0]}: "
-                            + choices_message("gesture", unknown[0], gestures))
-        missing = [g for g in gestures if g not in table]
-        if missing:
-            raise UserError(f"{path}: no action for gesture(s) {', '.join(missing)}")
+                            + choices_message("gesture", unknown[0], known))
+    missing = [g for g in required if g not in table]
+    if missing:
+        raise UserError(f"{path}: no action for gesture(s) {', '.join(missing)}")
     return dict(table)
 
 

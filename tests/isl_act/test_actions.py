@@ -59,7 +59,7 @@ def test_walking_steps_in_place_with_alternating_legs():
 
 
 def test_shipped_lookup_maps_all_twenty_gestures():
-    lookup = load_lookup(gestures=NAMES)
+    lookup = load_lookup(required=NAMES, known=NAMES)
     assert set(lookup) == set(NAMES) and set(lookup.values()) <= set(ACTIONS)
     assert set(lookup.values()) == set(ACTIONS)  # every action is reachable
 
@@ -71,10 +71,10 @@ def test_bad_lookup_tables_name_file_and_key(tmp_path):
         load_lookup(path)
     path.write_text('[actions]\ngo = "walking"\n')
     with pytest.raises(UserError, match="no action for gesture"):
-        load_lookup(path, gestures=("go", "shoot"))
+        load_lookup(path, required=("go", "shoot"))
     path.write_text('[actions]\ngoo = "walking"\n')
     with pytest.raises(UserError, match=r"actions.goo: unknown gesture"):
-        load_lookup(path, gestures=("go",))
+        load_lookup(path, known=("go",))
     path.write_text("[actions\n")
     with pytest.raises(UserError, match="not valid TOML"):
         load_lookup(path)
