@@ -114,6 +114,31 @@ class RPSMatchConfig:
                             "entry each")
 
 
+# The paper's Table 3 (γ = 0.1): epoch, method, then win/draw/lose % for 3:2:1, 3:1:0, 3:0:0
+_PAPER_TABLE3 = (
+    (1000, "QL", 24.84, 38.20, 36.97, 65.33, 34.67),
+    (1000, "Sarsa", 25.83, 41.00, 33.17, 61.50, 38.50),
+    (2000, "QL", 36.17, 31.83, 32.00, 57.50, 42.50),
+    (2000, "Sarsa", 28.83, 36.33, 34.84, 64.17, 35.83),
+    (3000, "QL", 36.67, 33.17, 30.16, 60.83, 39.17),
+    (3000, "Sarsa", 41.17, 27.50, 31.33, 59.17, 40.83),
+    (4000, "QL", 38.83, 34.17, 27.00, 59.00, 41.00),
+    (4000, "Sarsa", 39.67, 32.33, 28.00, 58.33, 41.67),
+    (5000, "QL", 42.83, 32.33, 24.84, 59.67, 40.33),
+    (5000, "Sarsa", 42.83, 31.83, 25.34, 59.33, 40.67),
+)
+
+
+def paper_table3() -> list[dict]:
+    """The paper's Table 3 in the layout of ours (3:1:0 never loses, 3:0:0 always wins)."""
+    rows = []
+    for epoch, method, w1, d1, l1, w2, d2 in _PAPER_TABLE3:
+        rows.append({"epoch": epoch, "method": method, "3:2:1 win": w1, "3:2:1 draw": d1,
+                     "3:2:1 lose": l1, "3:1:0 win": w2, "3:1:0 draw": d2, "3:1:0 lose": 0.0,
+                     "3:0:0 win": 100.0, "3:0:0 draw": 0.0, "3:0:0 lose": 0.0})
+    return rows
+
+
 def _ratio_key(ratio: str) -> str:
     return "-".join(f"{float(p):g}" for p in ratio.split(":"))
 
@@ -200,6 +225,7 @@ def _reinforcement(config: RPSMatchConfig, events: Events, rng: np.random.Genera
             events.check_cancelled()
         tick()
     result.tables["table3"] = table3
+    result.tables["table3_paper"] = paper_table3()
 
     for method, fig in (("qlearning", "fig8_qlearning_q_values"), ("sarsa", "fig9_sarsa_q_values")):
         lines = {}
