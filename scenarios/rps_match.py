@@ -114,7 +114,8 @@ class RPSMatchConfig:
                             "entry each")
 
 
-# The paper's Table 3 (γ = 0.1): epoch, method, then win/draw/lose % for 3:2:1, 3:1:0, 3:0:0
+# The paper's Table 3 (γ = 0.1): epoch, method, 3:2:1 win/draw/lose %, 3:1:0 win/draw %
+# (its 3:1:0 losses are 0 and 3:0:0 is 100/0/0 in every row)
 _PAPER_TABLE3 = (
     (1000, "QL", 24.84, 38.20, 36.97, 65.33, 34.67),
     (1000, "Sarsa", 25.83, 41.00, 33.17, 61.50, 38.50),
