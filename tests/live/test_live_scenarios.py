@@ -1,0 +1,98 @@
+"""A live-fed teach → recognise and a live-fed rock-paper-scissors round give exactly the
+results the same recordings give when read from files (the scenarios' public functions,
+with small budgets)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from sensors import sources
+from sensors.bvh import BvhMotion, read_bvh, write_bvh
+from sensors.leap import write_leap
+from sensors.myo import read_myo_csv, write_myo_csv
+from sensors.replay.devices import glove_server, leap_messages, leap_server, myo_server
+
+torch.set_num_threads(1)
+pytestmark = pytest.mark.slow
+
+
+def _live_glove(path, tmp_path) -> str:
+    """Stream a BVH file over Axis Neuron's protocol, record what arrives (as
+    `hri record glove` does) and return the recording's path."""
+    motion = read_bvh(path)
+    with glove_server(motion, rate=2000) as server:
+        live = sources.glove_motion(f"live:glove://127.0.0.1:{server.port}",
+                                    frames=motion.n_frames, seconds=20, skeleton=str(path))
+    assert np.array_equal(live.values, motion.values)
+    return str(write_bvh(live, tmp_path / f"live-{path.name}"))
+
+
+def test_live_fed_teach_then_recognise_matches_the_file(tmp_path):
+    from performers.glove import generate_corpus
+    from recognizers.hand_track import track_from_bvh
+    from recognizers.state_image import state_image
+    from recognizers.triplet_cnn import TripletCNN
+    from scenarios.sign_library import SignLibrary
+    from scenarios.teach_a_sign_lfd import demonstration_from_file, recognize, teach
+
+    sessions = generate_corpus(performers=1, repeats=2, seed=0)
+    track = track_from_bvh(sessions[0].motion)
+    X = np.stack([state_image(track.cut(d.start, d.end).series) for d in sessions[0].demos])
+    y = np.array([d.sign for d in sessions[0].demos])
+    # a tiny embedder: that both feeds give the same answer is the point, not its accuracy
+    model = TripletCNN(width=4, embedding_dim=16, batch_size=32, max_epochs=1, seed=0).fit(
+        X, y, X, y)
+
+    def demo_file(session, sign: str, name: str):
+        d = next(d for d in session.demos if d.sign == sign and not d.bad)
+        m = session.motion
+        return write_bvh(BvhMotion(m.joints, m.frame_time, m.values[d.start:d.end]),
+                         tmp_path / f"{name}.bvh")
+
+    taught = {s: demo_file(sessions[1], s, f"teach-{s}") for s in ("Pink", "Blue")}
+    query = demo_file(sessions[0], "Blue", "query")
+    matches = []
+    for feed in (str, lambda p: _live_glove(p, tmp_path)):
+        with SignLibrary(":memory:") as library:
+            for sign, path in taught.items():
+                teach(library, model, sign, demonstration_from_file(feed(path)), str(path))
+            matches.append(recognize(library, model, demonstration_from_file(feed(query))))
+    from_file, live = matches
+    assert live == from_file
+    assert live.nearest in taught
+
+
+def test_live_fed_rps_round_matches_the_file(tmp_path):
+    from performers.rps import GESTURES, make_subjects, perform
+    from recognizers.fusion_ensemble import FusionEnsemble
+    from recognizers.rps_windows import KalmanSettings, fused_windows
+    from scenarios.rps_recognition import subject_windows
+    from scenarios.rps_rl import winning_answer
+
+    rng = np.random.default_rng(0)
+    people = make_subjects(3, rng)
+    train = subject_windows(people[:2], 3.0, KalmanSettings(), rng)
+    ensemble = FusionEnsemble(cnn_epochs=2, cnn_width=4, seed=0).fit(train.X, train.y)
+    rec = perform(people[2], "scissors", 2.0, rng)
+    leap_path, myo_path = tmp_path / "round.leap.jsonl", tmp_path / "round.myo.csv"
+    write_leap(leap_path, rec.leap)
+    write_myo_csv(myo_path, rec.myo)
+
+    def play(leap, myo) -> tuple[np.ndarray, str]:
+        seen = ensemble.predict(fused_windows(leap, myo, KalmanSettings()))
+        labels, counts = np.unique(seen, return_counts=True)
+        human = GESTURES.index(str(labels[np.argmax(counts)]))
+        return seen, GESTURES[winning_answer(human)]
+
+    file_seen, file_robot = play(sources.leap_frames(str(leap_path)),
+                                 sources.myo_recording(str(myo_path)))
+    messages, emg = leap_messages(leap_path), read_myo_csv(myo_path)
+    with leap_server(messages, rate=1000) as leap, myo_server(emg, rate=4000) as myo:
+        live_seen, live_robot = play(
+            sources.leap_frames(f"live:leap://127.0.0.1:{leap.port}", frames=len(messages),
+                                seconds=20),
+            sources.myo_recording(f"live:myo://127.0.0.1:{myo.port}",
+                                  samples=len(emg.timestamps), seconds=20))
+    assert np.array_equal(live_seen, file_seen) and live_robot == file_robot
