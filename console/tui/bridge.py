@@ -10,6 +10,7 @@ it. So the UI refreshes as fast as it can paint and the worker never waits for i
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -57,6 +58,7 @@ class TuiEvents(Recorder):
         # the frame pane's size in cells, set by the screen; frames are turned into text
         # for it here, on the worker thread, so the UI thread only has to paint them
         self.frame_cells: tuple[int, int] | None = None
+        self.on_cancel: Callable[[], None] | None = None
 
     def _wake(self) -> None:
         if not self._posted:
@@ -95,6 +97,12 @@ class TuiEvents(Recorder):
             self.figures[name] = figure
             self._batch.figures[name] = figure
             self._wake()
+
+    def cancel(self) -> None:
+        """Stop the run: set the flag, and tell a child process running it (`on_cancel`)."""
+        super().cancel()
+        if self.on_cancel is not None:
+            self.on_cancel()
 
     def drain(self) -> Batch:
         """Take what arrived since the last call; the next event posts a new `Pending`."""

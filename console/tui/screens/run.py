@@ -21,7 +21,7 @@ from textual.widgets import Footer, Header, ProgressBar, RichLog, Static, TabPan
 
 from console.tui import images
 from console.tui.bridge import Pending, TuiEvents
-from console.tui.session import Outcome, execute
+from console.tui.session import Outcome, execute_in_child
 from console.tui.widgets.frame_view import FrameView
 from console.tui.widgets.results_tabs import ResultsTabs
 from scenarios import Scenario
@@ -79,7 +79,9 @@ class RunScreen(Screen):
 
     def _work(self) -> None:
         try:
-            outcome = execute(self.scenario, self.config, self.events, self.app.runs_dir)
+            target = self.app.registry.target(self.scenario.name)
+            outcome = execute_in_child(self.scenario, target, self.config, self.events,
+                                       self.app.runs_dir)
             self.post_message(Finished(outcome))
         finally:
             self.app.running.discard(self.events)
@@ -145,7 +147,10 @@ class RunScreen(Screen):
         bar = self.query_one(ProgressBar)
         if result.status == "ok" and bar.total is not None:
             bar.update(progress=bar.total)
-        where = str(outcome.run_dir) if outcome.run_dir else outcome.error
+        where = short_path(outcome.run_dir) if outcome.run_dir else outcome.error
+        if result.message:
+            self.query_one(RichLog).write(Text(f"{result.status}: {result.message}",
+                                               style=_STATUS_STYLE[result.status]))
         self.query_one("#run-title", Static).update(
             Text(f"{self.scenario.name} — {result.status}", style=_STATUS_STYLE[result.status]))
         self.query_one("#run-status", Static).update(Text(f"run directory: {where}"))
@@ -195,6 +200,14 @@ class RunScreen(Screen):
         saved = [save_image(name, image, run_dir) for name, image in self._unsaved]
         self._unsaved.clear()
         self.notify("saved " + ", ".join(str(p) for p in saved), timeout=6)
+
+
+def short_path(path: Path) -> str:
+    """`runs/2026…-x` when under the working directory: the status line is one row."""
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
 
 
 def save_image(name: str, image: Any, run_dir: Path) -> Path:

@@ -70,6 +70,7 @@ async def test_s_saves_the_shown_frame_and_plot_as_png_into_the_run_dir(app):
     async with app.run_test(size=(80, 24)) as pilot:
         screen = await start(app, pilot)
         await wait_until(pilot, lambda: screen.outcome is not None)
+        await pilot.pause()  # the first table's tab opens when the run ends
         tabs = screen.query_one(ResultsTabs)
         plot_pane = next(p for p in tabs.query("TabPane") if p.id.startswith("plot-"))
         tabs.active = plot_pane.id

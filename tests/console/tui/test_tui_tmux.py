@@ -54,12 +54,16 @@ def test_hri_tui_runs_a_scenario_in_a_real_terminal(tmp_path: Path):
     tmux("new-session", "-d", "-s", session, "-x", "100", "-y", "30",
          f"cd {os.getcwd()} && env {env} {HRI} tui robot-gallery")
     try:
-        wait_for(session, "robots tuple", timeout=60)  # the Configure form painted
+        # a detached session's first window may start at the 80×24 default size
+        subprocess.run(["tmux", "resize-window", "-t", session, "-x", "100", "-y", "30"],
+                       capture_output=True)
+        wait_for(session, "robots list", timeout=60)  # the Configure form painted
         # the first field is focused with its text selected: typing replaces it
         for keys in (["u", "h", "a", "n", "d"], ["Tab"], list("mujoco"), ["C-r"]):
             for key in keys:
                 tmux("send-keys", "-t", session, key)
                 time.sleep(0.05)
+            time.sleep(0.5)  # let focus move before the next field's keys
         wait_for(session, "robot-gallery — ok", timeout=120)
         shown = wait_for(session, "tracking_rms_deg", timeout=10)  # the finished table
         row = next(line for line in shown.splitlines() if "uhand" in line)
