@@ -136,6 +136,9 @@ def run(config: IslActConfig, events: Events) -> Result:
         "accuracy.illumination_held_out": ev.accuracy(y, light_pred),
         **{f"accuracy.{flow}": acc(flow, config.bins, config.classifier) for flow in flows},
     }
+    if np.isnan(result.metrics["accuracy.illumination_held_out"]):
+        del result.metrics["accuracy.illumination_held_out"]
+        events.log("too few performers and lights to hold both out: no illumination metric")
     result.tables = {
         "accuracy": rows,
         "bins_18_vs_36": [{"bins": b, "nearest-mean": acc(config.flow, b, "nearest-mean"),
