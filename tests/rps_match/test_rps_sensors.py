@@ -86,6 +86,9 @@ def test_leap_round_trip_keeps_joints(tmp_path):
      "pointables[0]: field 'type' must be 0..4"),
     (lambda f: json.dumps({**f, "hands": [{**f["hands"][0], "type": "middle"}]}),
      "hands[0]: field 'type' must be 'left' or 'right'"),
+    (lambda f: json.dumps({**f, "hands": [{**f["hands"][0],
+                                           "palmPosition": [float("nan"), 0, 0]}]}),
+     "hands[0].palmPosition: NaN or infinite coordinate"),
 ])
 def test_malformed_leap_names_line_and_field(tmp_path, mutate, expected):
     path = _write_lines(tmp_path / "rec.jsonl",
