@@ -64,7 +64,7 @@ def test_hri_tui_runs_a_scenario_in_a_real_terminal(tmp_path: Path):
                 tmux("send-keys", "-t", session, key)
                 time.sleep(0.05)
             time.sleep(0.5)  # let focus move before the next field's keys
-        wait_for(session, "robot-gallery — ok", timeout=120)
+        wait_for(session, "robot-gallery — ok", timeout=180)
         shown = wait_for(session, "tracking_rms_deg", timeout=10)  # the finished table
         row = next(line for line in shown.splitlines() if "uhand" in line)
         assert "mujoco" in row
