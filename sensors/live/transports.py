@@ -74,8 +74,13 @@ class UdpTextConnection:
     def __init__(self, host: str, port: int, delimiters: bytes,
                  max_message: int = MAX_MESSAGE) -> None:
         self._sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self._sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
-        self._sock.bind((host, port))
+        # no SO_REUSEADDR: a second listener on the port must fail visibly, not silently
+        # take the datagrams
+        try:
+            self._sock.bind((host, port))
+        except OSError:
+            self._sock.close()
+            raise
         self._splitter = _Splitter(delimiters, max_message)
 
     def receive(self, timeout: float) -> list:
