@@ -102,7 +102,7 @@ def record_session(p: Performer, signs: list[Sign], session: int, rng: np.random
         bad = str(rng.choice(BAD_KINDS)) if rng.random() < bad_rate else ""
         aborted = bad == "aborted"  # starts, stops early and drops the hand quickly
         take = perform(p, s, fps, rng, abort_at=rng.uniform(0.15, 0.3) if aborted else 1.0)
-        rest = _rest(int(fps * rng.uniform(0.8, 1.6) / p.speed), p)
+        rest = _rest(int(fps * rng.uniform(1.0, 2.0)), p)  # people pause 1–2 s
         ramp = (0.5 if aborted else 1.0) * fps / p.speed
         ramp_in = _blend(pieces[-1], take, max(int(ramp * rng.uniform(0.3, 0.45)), 2))
         ramp_out = _blend(take, rest, max(int(ramp * rng.uniform(0.3, 0.45)), 2))

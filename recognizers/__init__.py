@@ -16,6 +16,10 @@ REGISTRY.register("angle-knn", "recognizers.angle_knn:AngleKNN")
 REGISTRY.register("emg-cnn", "recognizers.emg_cnn:EmgCNN")
 REGISTRY.register("fusion-ensemble", "recognizers.fusion_ensemble:FusionEnsemble")
 
+REGISTRY.register("triplet-cnn", "recognizers.triplet_cnn:TripletCNN")
+REGISTRY.register("dtw-1nn", "recognizers.nearest_neighbour:DtwOneNN")
+REGISTRY.register("raw-1nn", "recognizers.nearest_neighbour:RawOneNN")
+
 
 def get(name: str) -> type:
     return REGISTRY.load(name)

@@ -28,8 +28,28 @@ def series_dataset(series: list[np.ndarray], step: int = 1) -> np.ndarray:
     return to_time_series_dataset([np.asarray(s, float)[::step] for s in series])
 
 
+def toy_series(seed: int = 0) -> tuple[list[np.ndarray], np.ndarray]:
+    """Three made-up 12-channel movements at different speeds (conformance checks)."""
+    rng = np.random.default_rng(seed)
+    series, labels = [], []
+    for k in range(3):
+        for _ in range(8):
+            t = np.linspace(0, 1, int(rng.integers(30, 60)))
+            base = np.sin(2 * np.pi * (k + 1) * t[:, None] + np.arange(12) * 0.3 * k)
+            series.append(base + rng.normal(0, 0.1, base.shape))
+            labels.append(f"sign{k}")
+    return series, np.array(labels)
+
+
 class RawOneNN(ClassifierMixin, BaseEstimator):
     """Euclidean nearest neighbour on flattened state images."""
+
+    @classmethod
+    def example_data(cls, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        from recognizers.state_image import state_image
+
+        series, labels = toy_series(seed)
+        return np.stack([state_image(s) for s in series]), labels
 
     def fit(self, X: np.ndarray, y: np.ndarray) -> RawOneNN:
         self.X_ = as_images(X).reshape(len(X), -1)
@@ -53,10 +73,22 @@ class DtwOneNN(ClassifierMixin, BaseEstimator):
     def __init__(self, sakoe_chiba_radius: int | None = None) -> None:
         self.sakoe_chiba_radius = sakoe_chiba_radius
 
+    @classmethod
+    def example_data(cls, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        series, labels = toy_series(seed)
+        return series_dataset(series), labels
+
     def _check(self, X: np.ndarray) -> np.ndarray:
         X = np.asarray(X, dtype=float)
         if X.ndim != 3:
             raise UserError(f"DTW expects series of shape (n, frames, channels), got {X.shape}")
+        finite = np.isfinite(X)
+        rows = finite.all(axis=2)
+        # NaN is only allowed as tslearn's padding: whole frames, after the last real one
+        if (finite.any(axis=2) != rows).any() or (np.diff(rows.astype(int), axis=1) > 0).any():
+            raise UserError("DTW series contain NaN or infinite values (other than padding)")
+        if not rows[:, 0].all():
+            raise UserError("DTW series contain NaN or infinite values (other than padding)")
         return X
 
     def fit(self, X: np.ndarray, y: np.ndarray) -> DtwOneNN:

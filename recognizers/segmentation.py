@@ -25,11 +25,11 @@ from recognizers.hand_track import HandTrack
 @dataclass(frozen=True)
 class SegmenterSettings:
     trigger: float = 0.05      # body heights above rest that mean "signing"
-    rest_speed: float = 0.1    # body heights per second: slower vertical motion is rest
-    smooth_s: float = 0.1      # boxcar that removes 7–12 Hz tremor before taking speeds
-    min_gap_s: float = 0.15    # closer segments are merged
+    rest_speed: float = 0.15   # body heights per second: slower vertical motion is rest
+    smooth_s: float = 0.2      # boxcar that removes 7–12 Hz tremor before taking speeds
+    min_gap_s: float = 0.3     # pauses shorter than this stay inside a demonstration
     min_length_s: float = 0.25
-    rest_window_s: float = 6.0
+    rest_window_s: float = 4.0
     short_fraction: float = 0.6
     max_speed: float = 5.0     # body heights per second
 

@@ -63,6 +63,12 @@ class TripletCNN(ClassifierMixin, BaseEstimator):
         self.anchor_repeats = anchor_repeats
         self.seed = seed
 
+    @classmethod
+    def example_data(cls, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        from recognizers.nearest_neighbour import RawOneNN
+
+        return RawOneNN.example_data(seed)
+
     # -- training ---------------------------------------------------------------------------
     def fit(self, X: np.ndarray, y: np.ndarray, X_val: np.ndarray | None = None,
             y_val: np.ndarray | None = None, progress=None, cancelled=None) -> TripletCNN:

@@ -44,6 +44,7 @@ class TeachASignConfig:
     dataset: str = field(default="synthetic", metadata={"choices": ("synthetic", "auslan")})
     data_dir: str = ""              # folder holding auslan/ (else HRI_DATA_DIR)
     hand: str = field(default="right", metadata={"choices": ("right", "left")})
+    auslan_signs: int = 0           # use only the first N Auslan signs (0: all 95)
     seed: int = 0
     # synthetic performers
     performers: int = 12
@@ -99,7 +100,10 @@ def load_demos(c: TeachASignConfig) -> Demos:
     if c.dataset == "auslan":
         from common.settings import data_dir
 
-        return auslan_demos(str(data_dir(c.data_dir or None)), c.hand)
+        demos = auslan_demos(str(data_dir(c.data_dir or None)), c.hand)
+        if c.auslan_signs > 0:
+            demos = demos.subset(np.isin(demos.labels, demos.classes[:c.auslan_signs]))
+        return demos
     return synthetic_demos(c.performers, c.repeats, c.seed, c.bad_rate, c.variability)
 
 

@@ -43,6 +43,12 @@ class Demos:
     def __len__(self) -> int:
         return len(self.labels)
 
+    def subset(self, keep: np.ndarray) -> Demos:
+        idx = np.flatnonzero(keep)
+        return Demos(self.labels[idx], self.groups[idx], self.images[idx],
+                     [self.series[i] for i in idx], self.fps, dict(self.stats),
+                     self.arm_length)
+
 
 def _pack(tracks: list[HandTrack], labels: list[str], groups: list[str], fps: float,
           stats: dict[str, float]) -> Demos:

@@ -38,7 +38,7 @@ def run_episodes(config, demos: Demos, model: TripletCNN, fold: Fold | None, res
     rng = np.random.default_rng(config.seed)
     classes = demos.classes
     first = [fold.name] if fold is not None and fold.name in classes else []
-    rest = [c for c in rng.permutation(classes) if c not in first]
+    rest = [str(c) for c in rng.permutation(classes) if c not in first]
     taught = (first + rest)[:config.episodes]
     never = next((c for c in rest if c not in taught), None)
     val = fold.val if fold is not None else np.arange(len(demos))

@@ -61,21 +61,33 @@ def imitate(track: HandTrack, robot_name: str = "rasa") -> Retargeted:
     return retarget(get_robot(robot_name), location, rotation, flexion, track.fps)
 
 
-def calibrate_threshold(model: TripletCNN, images: np.ndarray, labels: np.ndarray) -> float:
-    """Open-set threshold from validation data: a known sign's distance is its nearest
-    same-sign example, an unknown sign's is its nearest other-sign example; the threshold
-    is the cut between the two that gets most of both right."""
+def calibrate_threshold(model: TripletCNN, images: np.ndarray, labels: np.ndarray,
+                        draws: int = 20, seed: int = 0) -> float:
+    """Open-set threshold from validation data, by simulating one-shot libraries.
+
+    Each draw teaches one random example per sign; every other example is then a *known*
+    query (its distance: to its own sign's example) and an *unknown* one (its distance: to
+    the nearest example of another sign, as if its own were never taught). The threshold
+    is the cut between the two distributions that gets most of both right.
+    """
     dist = cosine_distances(model.transform(images))
-    np.fill_diagonal(dist, np.inf)
     labels = np.asarray(labels)
-    same = labels[:, None] == labels[None, :]
-    known = np.where(same, dist, np.inf).min(axis=1)
-    unknown = np.where(~same, dist, np.inf).min(axis=1)
-    known, unknown = known[np.isfinite(known)], unknown[np.isfinite(unknown)]
-    if len(known) == 0 or len(unknown) == 0:
+    classes = sorted(set(labels.tolist()))
+    if len(classes) < 2 or min(np.sum(labels == c) for c in classes) < 2:
         raise UserError("threshold calibration needs ≥ 2 examples of ≥ 2 signs")
-    cuts = np.unique(np.concatenate([known, unknown]))
-    score = [(np.mean(known <= c) + np.mean(unknown > c)) / 2 for c in cuts]
+    rng = np.random.default_rng(seed)
+    known, unknown = [], []
+    for _ in range(draws):
+        gallery = {c: rng.choice(np.flatnonzero(labels == c)) for c in classes}
+        chosen = set(gallery.values())
+        for i in range(len(labels)):
+            if i in chosen:
+                continue
+            known.append(dist[i, gallery[labels[i]]])
+            unknown.append(min(dist[i, g] for c, g in gallery.items() if c != labels[i]))
+    known_a, unknown_a = np.array(known), np.array(unknown)
+    cuts = np.unique(np.concatenate([known_a, unknown_a]))
+    score = [(np.mean(known_a <= c) + np.mean(unknown_a > c)) / 2 for c in cuts]
     return float(cuts[int(np.argmax(score))])
 
 

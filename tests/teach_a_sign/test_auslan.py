@@ -1,0 +1,46 @@
+"""The real Auslan glove recordings through the same demonstration path."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from common.errors import UserError
+from recognizers.hand_track import track_from_auslan
+from scenarios.teach_a_sign_data import auslan_demos
+from sensors.auslan import load_auslan, read_tsd
+
+
+@pytest.mark.data
+def test_reads_every_session_and_renames_his_hers(data_dir) -> None:
+    recs = load_auslan(data_dir, sessions=("tctodd1",))
+    assert len(recs) == 285
+    names = {r.sign for r in recs}
+    assert "his_hers" in names and "her" not in names and len(names) == 95
+    r = recs[0]
+    assert r.right.position.shape[1] == 3 and r.right.bends.shape[1] == 5
+    assert 45 <= len(r.right.position) <= 136
+    track = track_from_auslan(r)
+    assert track.series.shape == (len(r.right.position), 12)
+    np.testing.assert_allclose(np.linalg.norm(track.quaternion, axis=1), 1, atol=1e-9)
+
+
+@pytest.mark.data
+def test_demonstrations_for_the_protocol(data_dir) -> None:
+    demos = auslan_demos(str(data_dir), signs=("alive", "answer", "cost"))
+    assert len(demos) == 27 and demos.images.shape == (27, 12, 50)
+    assert set(demos.groups.tolist()) == {"tctodd1", "tctodd2", "tctodd3"}
+    assert demos.arm_length is None
+
+
+def test_malformed_tsd_names_file_and_line(tmp_path) -> None:
+    good = "\t".join(["0.1"] * 22)
+    path = tmp_path / "x-1.tsd"
+    path.write_text(f"{good}\n{good}\n" + "\t".join(["0.1"] * 21) + "\n")
+    with pytest.raises(UserError, match=r"x-1.tsd: line 3: expected 22 values, got 21"):
+        read_tsd(path)
+    path.write_text(f"{good}\n" + good.replace("0.1", "abc", 1) + "\n")
+    with pytest.raises(UserError, match=r"line 2: 'abc' is not a number"):
+        read_tsd(path)
+    with pytest.raises(UserError, match="no Auslan session folders"):
+        load_auslan(tmp_path)

@@ -1,0 +1,65 @@
+"""State images (12 × 50) and the quaternion sign convention."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from common.errors import UserError
+from recognizers.hand_track import PALM_REFERENCE, continuous_quaternions
+from recognizers.state_image import state_image, state_image_rgb
+from scenarios.teach_a_sign_data import synthetic_demos
+
+
+@pytest.fixture(scope="module")
+def demos():
+    return synthetic_demos(performers=2, repeats=1, seed=0)
+
+
+def test_shape_and_ranges(demos) -> None:
+    images = demos.images
+    assert images.shape == (len(demos), 12, 50) and images.dtype == np.float32
+    assert np.abs(images[:, 0:3]).max() < 0.6          # height-normalised location
+    np.testing.assert_allclose(np.linalg.norm(images[:, 3:7], axis=1), 1, atol=0.05)
+    assert images[:, 7:].min() >= 0 and images[:, 7:].max() <= 1
+    assert demos.stats["segmentation.precision"] > 0.9
+
+
+def test_same_palm_orientation_same_numbers_in_every_demo(demos) -> None:
+    """The quaternion hemisphere is fixed against a reference, so a sign's palm rows agree
+    across demonstrations (no q / −q swaps)."""
+    for sign in ("Red", "Purple", "Back"):
+        q = demos.images[demos.labels == sign][:, 3:7, 25]
+        assert len(q) >= 1
+        assert np.all(q @ q[0] > 0.5), sign
+
+
+def test_continuous_quaternions_never_flip() -> None:
+    turn = Rotation.from_rotvec(np.linspace(0, 2.0, 50)[:, None] * [0, 0, 1.0])
+    q = turn.as_quat()
+    q[::3] *= -1
+    fixed = continuous_quaternions(q)
+    assert np.all(np.einsum("ij,ij->i", fixed[1:], fixed[:-1]) > 0)
+    assert np.all(fixed @ PALM_REFERENCE >= 0)
+
+
+def test_resampling_keeps_endpoints() -> None:
+    series = np.linspace(0, 1, 137)[:, None] * np.ones(12)
+    image = state_image(series)
+    assert image.shape == (12, 50)
+    np.testing.assert_allclose(image[:, 0], 0, atol=1e-6)
+    np.testing.assert_allclose(image[:, -1], 1, atol=1e-6)
+
+
+@pytest.mark.parametrize("bad", [np.zeros((10, 11)), np.zeros((1, 12)),
+                                 np.full((10, 12), np.nan)])
+def test_bad_series_is_a_user_error(bad) -> None:
+    with pytest.raises(UserError):
+        state_image(bad)
+
+
+def test_png_picture_like_fig5(demos) -> None:
+    rgb = state_image_rgb(demos.images[0], scale=6)
+    assert rgb.shape == (72, 300, 3) and rgb.dtype == np.uint8
+    assert rgb.std() > 10
