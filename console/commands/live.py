@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 
 from common.errors import UserError
 from sensors.bvh import read_bvh, write_bvh
@@ -126,7 +125,6 @@ def cmd_record(args: argparse.Namespace) -> int:
     if getattr(args, "skeleton", None):
         extra["skeleton"] = skeleton_from_bvh(args.skeleton)
     stream = open_live(args.source, args.device, on_status=_show, **extra)
-    started = time.perf_counter()
     try:
         samples = stream.take(seconds=args.seconds)
     finally:
@@ -142,7 +140,8 @@ def cmd_record(args: argparse.Namespace) -> int:
     elif args.device == "myo":
         write_myo_csv(args.out, stream.to_recording(samples))  # type: ignore[attr-defined]
     else:
-        fps = len(samples) / max(time.perf_counter() - started, 1e-6)
+        span = samples[-1].received - samples[0].received
+        fps = (len(samples) - 1) / span if span > 0 else 30.0  # the rate frames came at
         write_video(args.out, (s.value for s in samples), fps)
     summary = {"device": args.device, "out": args.out, "frames": len(samples),
                "malformed": status.malformed, "overwritten": status.overwritten,
