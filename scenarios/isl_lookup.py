@@ -68,8 +68,9 @@ def perform_action(action: str, engine_name: str, frames: int = 4, width: int = 
     """HOAP-2 plays the action's motion file on an engine; returns the measured joint
     trajectory (what the robot really did) and `frames` frames that show the action.
 
-    Frames are rendered at `fps`; the motion is cut into `frames` equal parts and from each
-    the frame farthest from the neutral pose is kept — the peak of a step or a punch, not
+    Frames are rendered at `fps`; the frames at least half as far from the neutral pose as
+    the farthest (the action, not the rest before and after it) are cut into `frames`
+    equal parts and from each the farthest is kept — the peak of a step or a punch, not
     the moment between two of them.
     """
     trajectory = load_action(action)
@@ -81,6 +82,7 @@ def perform_action(action: str, engine_name: str, frames: int = 4, width: int = 
     measured = Trajectory(played.times, played.positions, tuple(robot.joint_names))
     at_frames = measured.sample(np.array(played.frame_times))
     effort = np.abs(at_frames - robot.pose("neutral")).sum(axis=1)
+    active = np.flatnonzero(effort >= 0.5 * effort.max())  # the action, not the rest
     chosen = [int(part[np.argmax(effort[part])])
-              for part in np.array_split(np.arange(len(played.frames)), frames) if len(part)]
+              for part in np.array_split(active, frames) if len(part)]
     return measured, [played.frames[i] for i in chosen]
