@@ -19,7 +19,7 @@ import uuid
 from typing import Any
 
 from common.errors import UserError
-from scenarios.sweeps.executors import Executor
+from scenarios.sweeps.executors import Executor, cores
 from scenarios.sweeps.jobs import Job, limit_threads, run_job
 
 TRIM_KEY = "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_"
@@ -44,14 +44,15 @@ class _TopicChannel:
     def send(self, message: tuple) -> None:
         from distributed import get_worker
 
-        index, kind, data = message
-        get_worker().log_event(self.topic, [index, kind, data])
+        tag, kind, data = message
+        get_worker().log_event(self.topic, [list(tag), kind, data])
 
 
-def _run_dask_job(index: int, fn: Any, args: tuple, channel: _TopicChannel) -> tuple[bool, Any]:
+def _run_dask_job(tag: list[int], fn: Any, args: tuple, channel: _TopicChannel
+                  ) -> tuple[bool, Any]:
     """Runs on a worker thread: one torch thread there too, then the job."""
     limit_threads()
-    return run_job(index, fn, args, channel)
+    return run_job(tag, fn, args, channel)
 
 
 def _trim_threshold() -> str | None:
@@ -80,7 +81,7 @@ class DaskExecutor(Executor):
         else:
             with dask.config.set({TRIM_KEY: None}):
                 self._cluster = distributed.LocalCluster(
-                    n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
+                    n_workers=workers or cores(), threads_per_worker=1,
                     processes=True, host="127.0.0.1", dashboard_address=None)
             self._client = distributed.Client(self._cluster)
         super().__init__(workers=sum(self._client.nthreads().values()) or 1,
@@ -102,12 +103,12 @@ class DaskExecutor(Executor):
         return self._client.scheduler.address
 
     def _on_topic(self, event: tuple) -> None:
-        _, (index, kind, data) = event
-        self._inbox.put((index, kind, data))
+        _, (tag, kind, data) = event
+        self._inbox.put((tuple(tag), kind, data))
 
-    def _submit(self, index: int, job: Job) -> Any:
+    def _submit(self, tag: list[int], job: Job) -> Any:
         key = f"hri-{(job.label or 'job').replace(' ', '-')}-{uuid.uuid4().hex[:8]}"
-        return self._client.submit(_run_dask_job, index, job.fn, job.args, self._channel,
+        return self._client.submit(_run_dask_job, tag, job.fn, job.args, self._channel,
                                    key=key, pure=False, retries=0)
 
     def _wait(self, handles: list, timeout: float) -> list:

@@ -35,6 +35,12 @@ EXECUTORS = ("serial", "local", "dask")
 POLL_S = 0.2
 
 
+def cores() -> int:
+    """Cores this process may use (the affinity mask, which containers narrow)."""
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
+        os.cpu_count() or 1)
+
+
 class JobFailed(RuntimeError):
     """A job of `map_jobs` failed after its retries; the message holds its traceback."""
 
@@ -48,11 +54,13 @@ class Executor(ABC):
         self.workers = workers
         self.max_attempts = max_attempts
         self._should_stop: Callable[[], bool] | None = None
+        self._generation = 0
         self.notes: list[str] = []
 
     # -- what subclasses provide -----------------------------------------------------------
     @abstractmethod
-    def _submit(self, index: int, job: Job) -> Any: ...
+    def _submit(self, tag: list[int], job: Job) -> Any:
+        """Start `job`; its worker's messages carry `tag` (`[run generation, index]`)."""
 
     @abstractmethod
     def _wait(self, handles: list, timeout: float) -> list:
@@ -64,11 +72,7 @@ class Executor(ABC):
 
     @abstractmethod
     def _drain(self) -> list[tuple]:
-        """Messages workers sent since the last call: `(index, kind, data)`."""
-
-    def _recover(self) -> None:
-        """Called after a worker was lost, before lost jobs are submitted again."""
-        return None
+        """Messages workers sent since the last call: `(tag, kind, data)`."""
 
     def _cancel(self, handles: list) -> None:
         """Stop jobs still running or queued (Ctrl-C, cancel, an error in the caller)."""
@@ -94,21 +98,24 @@ class Executor(ABC):
         (or Ctrl-C) cancels them too.
         """
         self._should_stop = should_stop
+        self._generation += 1
+        generation = self._generation
+        self._drain()  # late messages of an earlier run's cancelled jobs
         starts = [0] * len(jobs)
         started_now = [False] * len(jobs)
+        unstarted_losses = [0] * len(jobs)
         workers = [""] * len(jobs)
         todo = deque(range(len(jobs)))
         inflight: dict[Any, int] = {}
-        starts_since_recover = 0
 
         def absorb() -> None:
-            nonlocal starts_since_recover
-            for index, kind, data in self._drain():
+            for (gen, index), kind, data in self._drain():
+                if gen != generation:
+                    continue
                 if kind == "start":
                     starts[index] += 1
                     started_now[index] = True
                     workers[index] = data.get("worker", "")
-                    starts_since_recover += 1
                 if on_event is not None:
                     on_event(JobEvent(index, kind, {**data, "attempt": starts[index]}))
 
@@ -117,33 +124,32 @@ class Executor(ABC):
                 while todo:
                     index = todo.popleft()
                     started_now[index] = False
-                    inflight[self._submit(index, jobs[index])] = index
+                    inflight[self._submit([generation, index], jobs[index])] = index
                 done = self._wait(list(inflight), POLL_S)
                 absorb()
                 if should_stop is not None and should_stop():
                     raise Cancelled()
-                lost_any = False
                 for handle in done:
                     index = inflight.pop(handle)
                     status, payload = self._collect(handle)
                     common = {"index": index, "attempts": starts[index],
                               "worker": workers[index]}
                     if status == "lost":
-                        lost_any = True
-                        if not started_now[index] or starts[index] < self.max_attempts:
-                            todo.append(index)
-                        else:
+                        # a job lost before it started was only queued on a broken pool;
+                        # it is charged nothing, unless workers never get to start it
+                        unstarted_losses[index] += not started_now[index]
+                        if started_now[index] and starts[index] >= self.max_attempts:
                             yield Outcome(**common, lost=True, error=(
                                 f"its worker died {starts[index]} times (last: {payload})"))
+                        elif unstarted_losses[index] > 2 * self.max_attempts:
+                            yield Outcome(**common, lost=True, error=(
+                                f"workers died before starting it (last: {payload})"))
+                        else:
+                            todo.append(index)
                     elif status == "error":
                         yield Outcome(**common, error=payload)
                     else:
                         yield Outcome(**common, value=payload)
-                if lost_any:
-                    if starts_since_recover == 0:
-                        raise RuntimeError(f"{self.name} workers die before starting any job")
-                    starts_since_recover = 0
-                    self._recover()
         finally:
             if inflight:
                 self._cancel(list(inflight))
@@ -163,17 +169,17 @@ class SerialExecutor(Executor):
         self._pending: deque[tuple] = deque()
         self._results: dict[int, tuple[bool, Any]] = {}
 
-    def _submit(self, index: int, job: Job) -> int:
+    def _submit(self, tag: list[int], job: Job) -> int:
         import torch
 
         before = torch.get_num_threads()
         torch.set_num_threads(1)
         try:
-            self._results[index] = run_job(index, job.fn, job.args, _ListChannel(self._pending),
-                                           stop=self._should_stop)
+            self._results[tag[1]] = run_job(tag, job.fn, job.args, _ListChannel(self._pending),
+                                            stop=self._should_stop)
         finally:
             torch.set_num_threads(before)
-        return index
+        return tag[1]
 
     def _wait(self, handles: list, timeout: float) -> list:
         return handles
@@ -224,14 +230,14 @@ class LocalExecutor(Executor):
 
     Spawned, not forked, so no GL context or torch thread pool of this process is
     inherited. A worker that dies breaks the whole pool (that is how the standard
-    library's pool reports it); the pool is then rebuilt and the unfinished jobs are
+    library's pool reports it); the pool is then replaced and its unfinished jobs are
     submitted again, each counted as an attempt only if it had started.
     """
 
     name = "local"
 
     def __init__(self, workers: int | None = None, max_attempts: int = 3) -> None:
-        super().__init__(workers or os.cpu_count() or 1, max_attempts)
+        super().__init__(workers or cores(), max_attempts)
         import multiprocessing
         from multiprocessing.managers import SyncManager
 
@@ -240,6 +246,7 @@ class LocalExecutor(Executor):
         self._manager.start(_ignore_sigint)
         self._queue = self._manager.Queue()
         self._pool: ProcessPoolExecutor | None = None
+        self._pool_of: dict[Future, ProcessPoolExecutor] = {}
 
     def _ensure_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
@@ -248,16 +255,22 @@ class LocalExecutor(Executor):
                                              initargs=(_QueueChannel(self._queue),))
         return self._pool
 
-    def _submit(self, index: int, job: Job) -> Future:
-        return self._ensure_pool().submit(run_job, index, job.fn, job.args)
+    def _submit(self, tag: list[int], job: Job) -> Future:
+        pool = self._ensure_pool()
+        future = pool.submit(run_job, tag, job.fn, job.args)
+        self._pool_of[future] = pool
+        return future
 
     def _wait(self, handles: list, timeout: float) -> list:
         return list(wait(handles, timeout=timeout, return_when=FIRST_COMPLETED).done)
 
     def _collect(self, handle: Future) -> tuple[str, Any]:
+        pool = self._pool_of.pop(handle, None)
         try:
             ok, payload = handle.result()
         except BrokenProcessPool as exc:
+            if pool is self._pool:  # the first news of this pool's break: replace it
+                self._stop_pool()
             return "lost", str(exc) or "worker process died"
         return ("ok" if ok else "error"), payload
 
@@ -269,10 +282,8 @@ class LocalExecutor(Executor):
             except queue.Empty:
                 return out
 
-    def _recover(self) -> None:
-        self._stop_pool()
-
     def _cancel(self, handles: list) -> None:
+        self._pool_of.clear()
         self._stop_pool()
 
     def _stop_pool(self) -> None:
@@ -341,10 +352,14 @@ def map_jobs(executor: Executor, fn: Callable[..., Any], arg_tuples: Sequence[tu
             events.log(f"[{jobs[event.index].label}] {event.data['message']}")
 
     values: list[Any] = [None] * len(jobs)
-    for outcome in executor.run(jobs, on_event, should_stop=lambda: events.cancelled):
-        if not outcome.ok:
-            raise JobFailed(f"{jobs[outcome.index].label} failed: {outcome.error}")
-        values[outcome.index] = outcome.value
-        fractions[outcome.index] = 1.0
-        events.progress(sum(fractions), len(jobs), f"{jobs[outcome.index].label} done")
+    outcomes = executor.run(jobs, on_event, should_stop=lambda: events.cancelled)
+    try:
+        for outcome in outcomes:
+            if not outcome.ok:
+                raise JobFailed(f"{jobs[outcome.index].label} failed: {outcome.error}")
+            values[outcome.index] = outcome.value
+            fractions[outcome.index] = 1.0
+            events.progress(sum(fractions), len(jobs), f"{jobs[outcome.index].label} done")
+    finally:
+        outcomes.close()  # a failed job stops the others at once
     return values

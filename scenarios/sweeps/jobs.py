@@ -71,12 +71,12 @@ class ForwardingEvents(Events):
     per-epoch progress call does not flood a cluster's scheduler.
     """
 
-    def __init__(self, channel: Channel | None, index: int, min_interval: float = 0.2,
+    def __init__(self, channel: Channel | None, tag: Any, min_interval: float = 0.2,
                  stop: Callable[[], bool] | None = None) -> None:
         super().__init__()
         self._channel = channel
         self._stop = stop
-        self._index = index
+        self._tag = tag
         self._min_interval = min_interval
         self._last = 0.0
 
@@ -85,12 +85,12 @@ class ForwardingEvents(Events):
         if self._channel is None or (now - self._last < self._min_interval and done < total):
             return
         self._last = now
-        self._channel.send((self._index, "progress",
+        self._channel.send((self._tag, "progress",
                             {"done": float(done), "total": float(total), "label": label}))
 
     def log(self, message: str) -> None:
         if self._channel is not None:
-            self._channel.send((self._index, "log", {"message": str(message)}))
+            self._channel.send((self._tag, "log", {"message": str(message)}))
 
     def check_cancelled(self) -> None:
         """In-process jobs (the serial executor) also see the submitter's cancel."""
@@ -133,9 +133,12 @@ def set_process_channel(channel: Channel | None) -> None:
     _process_channel = channel
 
 
-def run_job(index: int, fn: Callable[..., Any], args: tuple, channel: Channel | None = None,
+def run_job(tag: Any, fn: Callable[..., Any], args: tuple, channel: Channel | None = None,
             stop: Callable[[], bool] | None = None) -> tuple[bool, Any]:
     """Run one job in a worker: `(True, value)` or `(False, traceback text)`.
+
+    `tag` goes back with every message, so the submitter knows which job (of which of
+    its runs) is talking.
 
     Errors come back as text because an arbitrary exception may not survive the trip
     between processes, and the submitter only needs to show and record it.
@@ -143,8 +146,8 @@ def run_job(index: int, fn: Callable[..., Any], args: tuple, channel: Channel | 
     global _current
     channel = channel if channel is not None else _process_channel
     if channel is not None:
-        channel.send((index, "start", {"worker": worker_name()}))
-    _current = ForwardingEvents(channel, index, stop=stop)
+        channel.send((tag, "start", {"worker": worker_name()}))
+    _current = ForwardingEvents(channel, tag, stop=stop)
     try:
         return True, fn(*args)
     except Cancelled:

@@ -92,8 +92,9 @@ def run_sweep(sweep: SweepDir, cells: list[Cell], executor: Executor, write_run:
             events.log(f"{cell.name}: {event.data['message']}")
 
     show_progress("starting")
+    outcomes = executor.run(jobs, on_event, should_stop=lambda: events.cancelled)
     try:
-        for outcome in executor.run(jobs, on_event, should_stop=lambda: events.cancelled):
+        for outcome in outcomes:
             cell = todo[outcome.index]
             report.ran += 1
             fractions[outcome.index] = 1.0
@@ -123,6 +124,8 @@ def run_sweep(sweep: SweepDir, cells: list[Cell], executor: Executor, write_run:
         sweep.set_status("interrupted")
         write_summary(sweep.path, sweep.manifest)
         raise
+    finally:
+        outcomes.close()  # stops the workers at once if we leave early
     sweep.set_status(_status(sweep, cells))
     report.status = sweep.manifest["status"]
     write_summary(sweep.path, sweep.manifest)
