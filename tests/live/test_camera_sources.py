@@ -85,3 +85,14 @@ def test_source_mistakes_are_user_errors(recordings):
         sources.myo_recording("live:myo://127.0.0.1:1", seconds=0.3)
     with pytest.raises(UserError, match="does not exist"):
         sources.leap_frames("no/such/recording.jsonl")
+
+
+def test_hri_record_camera_writes_the_frames_at_their_rate(video, tmp_path, capsys):
+    from console.cli import main
+    from sensors.video import video_fps
+
+    out = tmp_path / "webcam.mp4"
+    assert main(["record", "camera", "--source", f"live:camera:{video}", "--out", str(out),
+                 "--seconds", "5"]) == 0
+    assert len(read_video(out)) == len(read_video(video))
+    assert video_fps(out) == pytest.approx(60.0, rel=0.5)
