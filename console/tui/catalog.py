@@ -27,7 +27,7 @@ class Entry:
 def describe(registry: Registry[Scenario], name: str) -> Entry:
     try:
         return Entry(name, registry.load(name))
-    except Exception as exc:
+    except Exception as exc:  # shown on Home; the other scenarios still work
         return Entry(name, error=f"{type(exc).__name__}: {exc}")
 
 
@@ -35,7 +35,7 @@ def component_names(package: str) -> str:
     """`"mujoco, pybullet"` — the names a component package registers, or why none."""
     try:
         module = importlib.import_module(package)
-    except Exception as exc:
+    except Exception as exc:  # reported as the reason
         return f"unavailable ({type(exc).__name__})"
     registry = getattr(module, "REGISTRY", None)
     if isinstance(registry, Registry):

@@ -57,13 +57,13 @@ def execute(scenario: Scenario, config: Any, events: Recorder, runs_dir: Path) -
         result = _partial(scenario, config, events, "cancelled", "cancelled by the user")
     except UserError as exc:
         result = _partial(scenario, config, events, "failed", str(exc))
-    except Exception as exc:
+    except Exception as exc:  # a failed experiment is shown, not a crash
         events.log(traceback.format_exc())
         result = _partial(scenario, config, events, "failed", f"{type(exc).__name__}: {exc}")
     result.metrics.setdefault("wall_time_s", time.perf_counter() - t0)
     try:
         return Outcome(result, write_run(result, runs_dir, started))
-    except Exception as exc:
+    except Exception as exc:  # reported in the UI
         return Outcome(result, None, f"could not write the run directory: {exc}")
 
 
@@ -139,7 +139,7 @@ def execute_in_child(scenario: Scenario, target: str, config: Any, events: Recor
         result = _partial(scenario, config, events, status, message)
         try:
             return Outcome(result, write_run(result, runs_dir))
-        except Exception as exc:
+        except Exception as exc:  # reported in the UI
             return Outcome(result, None, f"could not write the run directory: {exc}")
     frames = dict(list(events.frames.items())[-1:])
     result = Result(scenario.name, config, status=done["status"], metrics=done["metrics"],

@@ -48,7 +48,7 @@ class Hand:
 
         try:
             hand = RobotHand(self.engine)
-        except Exception as exc:
+        except Exception as exc:  # shown; the game still plays without frames
             self.screen.post_message(HandFrame("", None, f"{type(exc).__name__}: {exc}"))
             return
         with hand:

@@ -67,7 +67,7 @@ class RunScreen(Screen):
             yield Static("", id="progress-label")
         with Horizontal(id="run-main"):
             with ResultsTabs(id="results"), TabPane("Log", id="log-pane"):
-                yield RichLog(max_lines=2000, wrap=True, markup=False)
+                yield RichLog(max_lines=2000, wrap=True, markup=False, min_width=20)
             yield FrameView(id="frame", classes="hidden")
         yield Static("", id="run-status", classes="status")
         yield Footer()

@@ -1,0 +1,138 @@
+"""The Teach screen's work, off the UI thread: demonstrations, the library, the robot.
+
+Everything here is teach-a-sign's public API (`scenarios.teach_a_sign_lfd`,
+`scenarios.sign_library`); a synthetic demonstration is a simulated performer's glove
+session written as BVH and read back through `demonstration_from_file`, exactly the path
+a real recording takes.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from common.errors import UserError
+
+PERFORMERS = 12  # the paper's participants; synthetic performer n is person n of these
+
+
+@dataclass(frozen=True)
+class TeachConfig:
+    """What a Teach session's run directory records as its config."""
+
+    library: str = "signs.db"
+    robot: str = "rasa"
+    engine: str = "mujoco"
+
+
+@dataclass(frozen=True)
+class DemoSource:
+    """A BVH file, or synthetic performer `performer` (1–12) signing `sign` (take `take`)."""
+
+    path: str = ""
+    sign: str = ""
+    performer: int = 1
+    take: int = 1
+
+    def describe(self) -> str:
+        return self.path or f"{self.sign} by synthetic performer P{self.performer:02d}" \
+                            f" (take {self.take})"
+
+
+def sign_names() -> tuple[str, ...]:
+    from performers.signs import SIGN_NAMES
+
+    return SIGN_NAMES
+
+
+def demonstration(source: DemoSource):
+    """The demonstration (a `HandTrack`) that `source` names; `UserError` if it cannot."""
+    from scenarios.teach_a_sign_lfd import demonstration_from_file
+
+    if source.path:
+        path = Path(source.path).expanduser()
+        if not path.is_file():
+            raise UserError(f"demonstration file {str(path)!r} does not exist")
+        return demonstration_from_file(path)
+    from performers.glove import record_session
+    from performers.people import make_performers
+    from performers.signs import sign
+    from sensors.bvh import write_bvh
+
+    if not 1 <= source.performer <= PERFORMERS:
+        raise UserError(f"performer must be 1..{PERFORMERS}, got {source.performer}")
+    rng = np.random.default_rng(1000 * source.take + source.performer)
+    person = make_performers(PERFORMERS, np.random.default_rng(0))[source.performer - 1]
+    session = record_session(person, [sign(source.sign)], source.take, rng, bad_rate=0.0)
+    with tempfile.TemporaryDirectory() as tmp:
+        return demonstration_from_file(write_bvh(session.motion, Path(tmp) / "demo.bvh"))
+
+
+def library_model(library):
+    """The library's embedder; a new library gets the default one (about a minute)."""
+    from recognizers.triplet_cnn import TripletCNN
+    from scenarios.teach_a_sign_lfd import default_embedder
+
+    stored = library.model()
+    if stored is not None:
+        return TripletCNN.from_bytes(stored, library.path)
+    model, threshold = default_embedder()
+    library.set_model(model.to_bytes(), threshold, model.embedding_dim)
+    return model
+
+
+def open_library(path: str):
+    from scenarios.sign_library import SignLibrary
+
+    return SignLibrary(path)
+
+
+def teach_sign(config: TeachConfig, name: str, source: DemoSource) -> str:
+    """Teach `name` from `source`; one line saying what was stored."""
+    from scenarios.teach_a_sign_lfd import teach
+
+    if not name.strip():
+        raise UserError("type the sign's name first")
+    track = demonstration(source)
+    with open_library(config.library) as library:
+        done = teach(library, library_model(library), name.strip(), track,
+                     source.describe(), config.robot)
+    error_cm = 100 * float(np.mean(done.imitation.position_error_m))
+    return (f"taught {done.name!r} ({done.examples} example{'s' * (done.examples > 1)}) "
+            f"from {source.describe()}; imitation error {error_cm:.1f} cm")
+
+
+def recognise_sign(config: TeachConfig, source: DemoSource) -> tuple[str, str]:
+    """(sign recognised or "unknown", one line explaining the match)."""
+    from scenarios.teach_a_sign_lfd import recognize
+
+    if not Path(config.library).is_file():
+        raise UserError(f"sign library {config.library!r} does not exist: teach a sign first")
+    track = demonstration(source)
+    with open_library(config.library) as library:
+        if not library.names():
+            raise UserError(f"{config.library}: no signs taught yet")
+        match = recognize(library, library_model(library), track)
+    runner = f"; runner-up {match.runner_up} ({match.runner_up_distance:.3f})" \
+        if match.runner_up else ""
+    return match.sign, (f"{source.describe()} → {match.sign} (nearest {match.nearest}, "
+                        f"distance {match.distance:.3f}{runner})")
+
+
+def perform_sign(config: TeachConfig, name: str) -> list[np.ndarray]:
+    """Frames of the robot performing the stored sign `name`."""
+    from scenarios.teach_a_sign_lfd import perform, stored_trajectory
+
+    with open_library(config.library) as library:
+        trajectory = stored_trajectory(library, name)
+    return perform(trajectory, config.robot, config.engine).frames
+
+
+def taught_signs(config: TeachConfig) -> list[str]:
+    if not Path(config.library).is_file():
+        return []
+    with open_library(config.library) as library:
+        return library.names()
