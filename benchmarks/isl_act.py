@@ -13,19 +13,23 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 import time
+from pathlib import Path
 
+# this folder holds benchmarks/engines.py, which would shadow the `engines` package
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).parent.resolve()]
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import cv2
-import numpy as np
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
 
-from engines import make_engine
-from performers.isl_gestures import gesture
-from performers.isl_signer import SIGNER, make_performers, perform, reach_table
-from recognizers.orientation_histogram import FLOW_METHODS, video_motion
-from robots import get_robot
+from engines import make_engine  # noqa: E402
+from performers.isl_gestures import gesture  # noqa: E402
+from performers.isl_signer import SIGNER, make_performers, perform, reach_table  # noqa: E402
+from recognizers.orientation_histogram import FLOW_METHODS, video_motion  # noqa: E402
+from robots import get_robot  # noqa: E402
 
 
 def _render(engine_name: str, width: int, height: int, repeats: int = 3) -> tuple[list, float]:
