@@ -74,6 +74,7 @@ class SignLibrary:
             self.db.executescript(SCHEMA)
         except sqlite3.DatabaseError as exc:
             raise UserError(f"{self.path}: not a sign library ({exc})") from None
+        self._cache: tuple[np.ndarray, np.ndarray] | None = None
 
     def __enter__(self) -> SignLibrary:
         return self
@@ -100,7 +101,8 @@ class SignLibrary:
         return None if row is None else float(row[0])
 
     # -- teaching ---------------------------------------------------------------------------
-    def _transaction(self):
+    def _transaction(self) -> _Transaction:
+        self._cache = None
         return _Transaction(self.db)
 
     def teach(self, name: str, example: Example, mode: str = "add") -> int:
@@ -156,22 +158,31 @@ class SignLibrary:
                                source))
         return out
 
+    def _gallery(self) -> tuple[np.ndarray, np.ndarray]:
+        """Sign index per example and unit-norm embeddings, cached until the next change."""
+        if self._cache is None:
+            rows = self.db.execute("SELECT sign, embedding FROM examples ORDER BY id").fetchall()
+            if not rows:
+                raise UserError(f"{self.path}: the library has no signs yet (hri teach first)")
+            names = np.array([r[0] for r in rows])
+            g = np.stack([np.frombuffer(r[1], np.float32) for r in rows]).astype(np.float64)
+            g /= np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-12)
+            self._cache = (names, g)
+        return self._cache
+
     def recognize(self, embedding: np.ndarray) -> Match:
         """Nearest sign by d(x, y) = 1 − x̂·ŷ (over every example), with its runner-up."""
-        examples = self.examples()
-        if not examples:
-            raise UserError(f"{self.path}: the library has no signs yet (hri teach first)")
-        gallery = np.stack([e.embedding for e in examples])
+        names, gallery = self._gallery()
         if gallery.shape[1] != len(embedding):
             raise UserError(f"{self.path}: stored embeddings have {gallery.shape[1]} values, "
                             f"this embedder makes {len(embedding)}")
-        x = embedding / max(np.linalg.norm(embedding), 1e-12)
-        g = gallery / np.maximum(np.linalg.norm(gallery, axis=1, keepdims=True), 1e-12)
-        dist = 1.0 - g @ x
-        best: dict[str, float] = {}
-        for e, d in zip(examples, dist, strict=True):
-            best[e.sign] = min(best.get(e.sign, np.inf), float(d))
-        ranked = sorted(best.items(), key=lambda kv: kv[1])
+        x = np.asarray(embedding, np.float64)
+        dist = 1.0 - gallery @ (x / max(np.linalg.norm(x), 1e-12))
+        order = np.argsort(dist, kind="stable")
+        best = order[0]
+        runner_at = next((i for i in order[1:] if names[i] != names[best]), None)
+        ranked = [(str(names[best]), float(dist[best]))] + (
+            [] if runner_at is None else [(str(names[runner_at]), float(dist[runner_at]))])
         threshold = self.threshold()
         name, distance = ranked[0]
         unknown = threshold is not None and distance > threshold
