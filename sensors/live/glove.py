@@ -10,8 +10,9 @@ over TCP (it listens, default port 7001) or UDP (it sends datagrams to a port th
 binds). The stream carries no hierarchy, so frames are rebuilt against a skeleton: the
 header of a BVH file (`?skeleton=FILE.bvh` in the address, or `skeleton=`), or else the
 Perception Neuron skeleton of `sensors.neuron` when the value count matches it (180
-without displacement, 354 with). Collected rows become a `BvhMotion`, the type
-`sensors.bvh.read_bvh` returns, so a live demo and a recorded one go down the same path.
+without displacement, 354 with) and the frame time measured from the arrivals.
+Collected rows become a `BvhMotion`, the type `sensors.bvh.read_bvh` returns, so a live
+demo and a recorded one go down the same path.
 """
 
 from __future__ import annotations
@@ -34,10 +35,11 @@ DEFAULT_AVATAR = "Avatar00"
 
 @dataclass(frozen=True)
 class GloveSkeleton:
-    """The hierarchy live frames are rebuilt against, and its nominal frame time."""
+    """The hierarchy live frames are rebuilt against, and its frame time (None: unknown,
+    then measured from the stream)."""
 
     joints: list[BvhJoint]
-    frame_time: float
+    frame_time: float | None
     source: str
 
     @property
@@ -51,7 +53,7 @@ def skeleton_from_bvh(path: str | Path) -> GloveSkeleton:
     return GloveSkeleton(motion.joints, motion.frame_time, str(path))
 
 
-def neuron_for_width(width: int, frame_time: float = 1 / 60) -> GloveSkeleton | None:
+def neuron_for_width(width: int, frame_time: float | None = None) -> GloveSkeleton | None:
     """The Perception Neuron skeleton whose channel count is `width`, if one is."""
     for displacement in (False, True):
         joints = neuron_skeleton(displacement=displacement)
@@ -131,9 +133,17 @@ class GloveClient(StreamClient[np.ndarray]):
         return parse_axis_frame(text, self.skeleton.width)
 
     def to_motion(self, samples: list[Sample[np.ndarray]]) -> BvhMotion:
-        """The collected rows as a `BvhMotion` against this client's skeleton."""
+        """The collected rows as a `BvhMotion` against this client's skeleton.
+
+        The frame time is the header's; without a header, the median interval at which
+        the frames arrived (Axis Neuron sends at its capture rate, 60 or 120 Hz).
+        """
         if self.skeleton is None or not samples:
             raise ValueError(f"{self.address}: no glove frames were received")
+        frame_time = self.skeleton.frame_time
+        if frame_time is None:
+            gaps = np.diff([s.received for s in samples])
+            frame_time = round(float(np.median(gaps)), 6) if len(gaps) else 1 / 60
         values = np.stack([s.value for s in samples])
-        return BvhMotion(self.skeleton.joints, self.skeleton.frame_time, values,
+        return BvhMotion(self.skeleton.joints, max(frame_time, 1e-6), values,
                          str(self.address))

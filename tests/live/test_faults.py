@@ -40,11 +40,15 @@ def test_server_killed_mid_stream_client_reconnects_and_continues(kind, recordin
         first.stop()  # killed mid-stream
         assert wait_until(lambda: client.status().state == "disconnected")
         with make(port=port, rate=400, start=half):  # back, where the device now is
-            after = client.take(count=n - half, seconds=10)
+            after = []  # (what was buffered before the kill, then the resumed stream)
+            while not after or after[-1].value.timestamp != stamps[-1]:
+                sample = client.get(timeout=10)
+                assert sample is not None, "the stream did not resume"
+                after.append(sample)
         status = client.status()
     finally:
         client.close()
-    got = np.array([client._stamp(s.value) for s in before + after])
+    got = np.array([s.value.timestamp for s in before + after])
     assert status.reconnects == 1 and status.rebased == 0
     assert np.all(np.diff(got) > 0)  # in order across the reconnect
     assert np.array_equal(got[-(n - half):], stamps[half:])  # continues where it resumed
