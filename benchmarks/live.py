@@ -14,9 +14,10 @@ their ring buffers every 10 ms, as a scenario's loop would. Reported, per stream
 * `memory`: this process's resident set after warm-up, at the end, and the growth
   extrapolated to 10 minutes from a least-squares slope over one RSS sample a second
   (`growth_mb_per_10min`); the clients must stay flat however long they run;
-* `baseline_raw_tcp_ms`: the same send → receive path for bare newline-terminated lines
-  on a plain socket, without our client, in the same run, i.e. what the machine itself
-  costs (this is a shared 2-core machine).
+* `baseline_raw_tcp_ms`: a fourth stream running alongside, bare numbered lines at
+  200 Hz over plain loopback TCP read by a plain socket loop (no client, no parsing):
+  what the machine itself costs at the same moment (this is a shared 2-core machine, so
+  its scheduling stalls show up in both).
 
 Targets (issue 7): no frame lost on loopback, p99 under 5 ms, memory flat (< 5 MB / 10 min).
 Run: `.venv/bin/python benchmarks/live.py [--seconds N]` (default 60, at most 600).
@@ -37,6 +38,7 @@ from pathlib import Path
 import numpy as np
 
 RATES = {"glove": 120.0, "leap": 110.0, "myo": 200.0}
+RAW_RATE = 200.0
 LEAP_T0, MYO_T0, MYO_GAP = 1_000_000, 2_000_000, 5_000
 
 
@@ -64,9 +66,10 @@ def _recordings(seed: int = 0):
 def serve_child(seconds: float, out: Path) -> None:
     """The devices: three looping replay servers; send times saved to `out` at the end."""
     from sensors.replay.devices import glove_server, leap_server, myo_server
+    from sensors.replay.server import ReplayServer, TcpBroadcast
 
     glove, leap, myo = _recordings()
-    cap = {k: int(seconds * r * 1.2) + 1000 for k, r in RATES.items()}
+    cap = {k: int(seconds * r * 1.2) + 1000 for k, r in {**RATES, "raw": RAW_RATE}.items()}
     sent = {k: np.full(n, np.nan) for k, n in cap.items()}
 
     def record(kind: str):
@@ -76,7 +79,9 @@ def serve_child(seconds: float, out: Path) -> None:
     servers = {"glove": glove_server(glove, rate=RATES["glove"], loop=True,
                                      on_send=record("glove")),
                "leap": leap_server(leap, rate=RATES["leap"], loop=True, on_send=record("leap")),
-               "myo": myo_server(myo, rate=RATES["myo"], loop=True, on_send=record("myo"))}
+               "myo": myo_server(myo, rate=RATES["myo"], loop=True, on_send=record("myo")),
+               "raw": ReplayServer(TcpBroadcast(), lambda i: f"{i}\n", 1, RAW_RATE, loop=True,
+                                   on_send=record("raw"))}
     for s in servers.values():
         s.start()
     print(json.dumps({k: s.port for k, s in servers.items()}), flush=True)
@@ -96,39 +101,16 @@ def _rss_mb() -> float:
     return float("nan")
 
 
-def _baseline_raw_tcp(seconds: float = 3.0, rate: float = 200.0) -> dict:
-    """Bare lines over loopback TCP, one thread each side: the machine's own latency."""
-    listener = socket.create_server(("127.0.0.1", 0))
-    port = listener.getsockname()[1]
-    n = int(seconds * rate)
-    sent, got = np.full(n, np.nan), np.full(n, np.nan)
-
-    def sender() -> None:
-        conn, _ = listener.accept()
-        t0 = time.perf_counter()
-        for i in range(n):
-            delay = t0 + i / rate - time.perf_counter()
-            if delay > 0:
-                time.sleep(delay)
-            sent[i] = time.perf_counter()
-            conn.sendall(f"{i}\n".encode())
-        conn.close()
-
-    threading.Thread(target=sender, daemon=True).start()
-    client = socket.create_connection(("127.0.0.1", port))
-    buffer = b""
-    while True:
-        data = client.recv(4096)
-        if not data:
-            break
-        now = time.perf_counter()
-        buffer += data
-        *lines, buffer = buffer.split(b"\n")
-        for line in lines:
-            got[int(line)] = now
-    client.close()
-    listener.close()
-    return _percentiles((got - sent)[~np.isnan(got)])
+def _read_raw(port: int, received: np.ndarray) -> None:
+    """The baseline's reader: a plain socket loop stamping each numbered line."""
+    with socket.create_connection(("127.0.0.1", port)) as sock:
+        buffer = b""
+        while data := sock.recv(4096):
+            now = time.perf_counter()
+            *lines, buffer = (buffer + data).split(b"\n")
+            for line in lines:
+                if int(line) < len(received):
+                    received[int(line)] = now
 
 
 def _percentiles(latency_s: np.ndarray) -> dict:
@@ -139,6 +121,12 @@ def _percentiles(latency_s: np.ndarray) -> dict:
             "p99": round(float(np.percentile(ms, 99)), 3), "max": round(float(ms.max()), 3)}
 
 
+def _ratio(latency: np.ndarray, baseline: np.ndarray) -> float | None:
+    if not len(latency) or not len(baseline):
+        return None
+    return round(float(np.percentile(latency, 99) / np.percentile(baseline, 99)), 2)
+
+
 def soak(seconds: float) -> dict:
     from sensors.live.address import parse_address
     from sensors.live.glove import GloveClient
@@ -146,8 +134,7 @@ def soak(seconds: float) -> dict:
     from sensors.live.myo import MyoClient
 
     glove_rec, _, _ = _recordings()
-    baseline = _baseline_raw_tcp()
-    cap = {k: int(seconds * r * 1.2) + 1000 for k, r in RATES.items()}
+    cap = {k: int(seconds * r * 1.2) + 1000 for k, r in {**RATES, "raw": RAW_RATE}.items()}
     received = {k: np.full(n, np.nan) for k, n in cap.items()}
     counts = dict.fromkeys(RATES, 0)
     glove_mismatch = [0]
@@ -184,6 +171,9 @@ def soak(seconds: float) -> dict:
                     return
                 time.sleep(0.01)
 
+        raw = threading.Thread(target=_read_raw, args=(ports["raw"], received["raw"]),
+                               daemon=True)
+        raw.start()
         for c in clients.values():
             c.start()
         consumer = threading.Thread(target=consume, daemon=True)
@@ -217,6 +207,8 @@ def soak(seconds: float) -> dict:
             "malformed": st.malformed, "overwritten": st.overwritten,
             "reconnects": st.reconnects, "latency_ms": _percentiles(latency)}
     streams["glove"]["rows_differing_from_recording"] = glove_mismatch[0]
+    ok = ~np.isnan(sent["raw"]) & ~np.isnan(received["raw"])
+    baseline = received["raw"][ok] - sent["raw"][ok]
     return {
         "seconds": seconds,
         "frames_lost": sum(s["frames_lost"] for s in streams.values()),
@@ -226,7 +218,8 @@ def soak(seconds: float) -> dict:
                    "rss_end_mb": round(rss[-1][1], 1),
                    "growth_mb": round(rss[-1][1] - warm[0][1], 2),
                    "growth_mb_per_10min": round(slope * 600, 2)},
-        "baseline_raw_tcp_ms": baseline,
+        "baseline_raw_tcp_ms": _percentiles(baseline),
+        "p99_over_baseline_p99": _ratio(np.concatenate(all_latency), baseline),
         "targets": {"frames_lost": 0, "p99_ms": 5.0, "growth_mb_per_10min": 5.0},
     }
 
