@@ -9,7 +9,9 @@
    renders while it reports. `baseline` is the idle Home screen in the same process:
    on a shared machine, lateness there is the machine's, not the app's.
 2. `first_paint_s`: `hri tui` started in a real terminal (tmux, 100×30); wall time until
-   the Home screen's heading is on the screen (target < 1.5 s), median of 3.
+   the Home screen's heading is on the screen (target < 1.5 s), median of 3;
+   `first_paint_app_only_s` the same for `python -m console.tui`, which skips building
+   the `hri` CLI (whose command modules import torch and friends).
 
 Prints one JSON object. Run: `.venv/bin/python benchmarks/tui.py [--scenario NAME]`.
 """
@@ -27,10 +29,7 @@ import sys
 import tempfile
 import time
 import uuid
-from dataclasses import dataclass
 from pathlib import Path
-
-import numpy as np
 
 # `python benchmarks/tui.py` puts benchmarks/ first on sys.path, where benchmarks/engines.py
 # would shadow the `engines` package
@@ -41,41 +40,20 @@ import torch  # noqa: E402 — set the thread count before any scenario imports 
 torch.set_num_threads(1)
 
 import scenarios  # noqa: E402
+from common.registry import Registry  # noqa: E402
 from console.tui.app import HriApp  # noqa: E402
 from console.tui.screens.run import RunScreen  # noqa: E402
-from scenarios import Events, Figure, Result, Scenario  # noqa: E402
+from scenarios import Scenario  # noqa: E402
 
 
-@dataclass(frozen=True)
-class FloodConfig:
-    seconds: float = 3.0
-
-
-def flood(config: FloodConfig, events: Events) -> Result:
-    """Report as fast as possible: the worst case for the UI, with no work of its own."""
-    rng = np.random.default_rng(0)
-    # a shaded disc on a plain background, like a rendered robot (noise would be far worse)
-    yy, xx = np.mgrid[0:240, 0:320]
-    frame = np.full((240, 320, 3), (40, 44, 52), dtype=np.uint8)
-    disc = (xx - 160) ** 2 + (yy - 120) ** 2 < 70 ** 2
-    frame[disc] = np.stack([220 - (yy[disc] - 50) // 2] * 3, -1).astype(np.uint8)
-    t0, n, xs, ys = time.perf_counter(), 0, [], []
-    while (elapsed := time.perf_counter() - t0) < config.seconds:
-        events.check_cancelled()
-        q = rng.random((3, 3))
-        events.table("q_table", [{"state": s, "rock": q[i, 0], "paper": q[i, 1],
-                                  "scissors": q[i, 2]} for i, s in
-                                 enumerate(("rock", "paper", "scissors"))])
-        xs.append(n)
-        ys.append(float(q.max()))
-        events.figure("q", Figure.lines("Q", {"max": (xs[-500:], ys[-500:])}))
-        events.frame("front", np.roll(frame, n, axis=1))
-        events.progress(elapsed, config.seconds, f"update {n}")
-        n += 1
-    return Result("flood", config, metrics={"updates": n})
-
-
-FLOOD = Scenario("flood", "flood", "", "", FloodConfig, flood)
+def flood_registry() -> Registry:
+    """The real registry plus `flood` (a module the run's child process can import)."""
+    sys.path.append(str(Path(__file__).parent / "tui_scenarios"))
+    registry = Registry("scenario")
+    for name in scenarios.names():
+        registry.register(name, scenarios.REGISTRY.target(name))
+    registry.register("flood", "flood:SCENARIO")
+    return registry
 
 
 async def _probe(done, lateness: list[float]) -> None:
@@ -85,9 +63,10 @@ async def _probe(done, lateness: list[float]) -> None:
         lateness.append(time.perf_counter() - before - 0.010)
 
 
-async def _stall(scenario: Scenario | None, config: object, runs_dir: Path) -> dict:
+async def _stall(scenario: Scenario | None, config: object, runs_dir: Path,
+                 registry: Registry) -> dict:
     """Probe the loop while `scenario` runs on the Run screen; None: Home, idle, 3 s."""
-    app = HriApp(runs_dir=runs_dir)
+    app = HriApp(registry=registry, runs_dir=runs_dir)
     lateness: list[float] = []
     async with app.run_test(size=(100, 30)) as pilot:
         await pilot.pause(0.5)
@@ -109,16 +88,14 @@ async def _stall(scenario: Scenario | None, config: object, runs_dir: Path) -> d
             "probes": len(lateness)}
 
 
-def first_paint(runs_dir: Path, repeats: int = 3) -> dict:
-    if shutil.which("tmux") is None:
-        return {"first_paint_s": None, "why": "tmux not installed"}
-    hri = Path(sys.executable).with_name("hri")
+def first_paint(runs_dir: Path, command: str, repeats: int = 3) -> list[float]:
+    """Seconds from starting `command` in a 100×30 tmux terminal to the painted Home."""
     times = []
     for _ in range(repeats):
         session = f"hri-bench-{uuid.uuid4().hex[:8]}"
         t0 = time.perf_counter()
         subprocess.run(["tmux", "new-session", "-d", "-s", session, "-x", "100", "-y", "30",
-                        f"env HRI_RUNS_DIR={runs_dir} {hri} tui"], check=True)
+                        f"env HRI_RUNS_DIR={runs_dir} {command}"], check=True)
         try:
             while time.perf_counter() - t0 < 30:
                 shown = subprocess.run(["tmux", "capture-pane", "-p", "-t", session],
@@ -129,8 +106,20 @@ def first_paint(runs_dir: Path, repeats: int = 3) -> dict:
                 time.sleep(0.01)
         finally:
             subprocess.run(["tmux", "kill-session", "-t", session], capture_output=True)
-    return {"first_paint_s": round(statistics.median(times), 3) if times else None,
-            "first_paint_runs_s": [round(t, 3) for t in times]}
+    return times
+
+
+def first_paints(runs_dir: Path) -> dict:
+    if shutil.which("tmux") is None:
+        return {"first_paint_s": None, "why": "tmux not installed"}
+    hri = Path(sys.executable).with_name("hri")
+    out = {}
+    for key, command in (("first_paint_s", f"{hri} tui"),
+                         ("first_paint_app_only_s", f"{sys.executable} -m console.tui")):
+        times = first_paint(runs_dir, command)
+        out[key] = round(statistics.median(times), 3) if times else None
+        out[key.replace("_s", "_runs_s")] = [round(t, 3) for t in times]
+    return out
 
 
 def main() -> None:
@@ -145,11 +134,13 @@ def main() -> None:
     real = scenarios.get(name)
     with tempfile.TemporaryDirectory() as tmp:
         runs = Path(tmp)
+        registry = flood_registry()
+        flood = registry.load("flood")
         out = {
-            "baseline": asyncio.run(_stall(None, None, runs)),
-            "flood": asyncio.run(_stall(FLOOD, FloodConfig(), runs)),
-            "real": asyncio.run(_stall(real, real.make_config(args.preset), runs)),
-            **first_paint(runs),
+            "baseline": asyncio.run(_stall(None, None, runs, registry)),
+            "flood": asyncio.run(_stall(flood, flood.make_config(), runs, registry)),
+            "real": asyncio.run(_stall(real, real.make_config(args.preset), runs, registry)),
+            **first_paints(runs),
             "cpu_count": os.cpu_count(),
             "load_avg_1m": round(os.getloadavg()[0], 2),
         }

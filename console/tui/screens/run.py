@@ -24,7 +24,7 @@ from console.tui.bridge import Pending, TuiEvents
 from console.tui.session import Outcome, execute_in_child
 from console.tui.widgets.frame_view import FrameView
 from console.tui.widgets.results_tabs import ResultsTabs
-from scenarios import Scenario
+from scenarios import Result, Scenario
 
 REFRESH_S = 0.05  # the live panes redraw at most 20 times a second
 
@@ -79,9 +79,14 @@ class RunScreen(Screen):
 
     def _work(self) -> None:
         try:
-            target = self.app.registry.target(self.scenario.name)
-            outcome = execute_in_child(self.scenario, target, self.config, self.events,
-                                       self.app.runs_dir)
+            try:
+                target = self.app.registry.target(self.scenario.name)
+                outcome = execute_in_child(self.scenario, target, self.config, self.events,
+                                           self.app.runs_dir)
+            except Exception as exc:  # e.g. the child could not start: shown, not a hang
+                result = Result(self.scenario.name, self.config, status="failed",
+                                message=f"{type(exc).__name__}: {exc}")
+                outcome = Outcome(result, None, "no run directory: the run did not start")
             self.post_message(Finished(outcome))
         finally:
             self.app.running.discard(self.events)

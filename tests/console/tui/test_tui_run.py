@@ -106,3 +106,19 @@ async def test_q_quits_with_no_worker_left(app, runs_dir):
     assert not left
     (run_dir,) = runs_dir.iterdir()
     assert results(run_dir)["status"] == "cancelled"
+
+
+async def test_a_scenario_that_cannot_start_fails_visibly(app):
+    import dataclasses
+
+    import demo_scenario
+
+    ghost = dataclasses.replace(demo_scenario.SCENARIO, name="ghost")  # not registered
+    async with app.run_test(size=(80, 24)) as pilot:
+        app.push_screen(RunScreen(ghost, ghost.make_config()))
+        await pilot.pause()
+        screen = app.screen
+        await wait_until(pilot, lambda: screen.outcome is not None)
+        assert screen.outcome.result.status == "failed"
+        assert "unknown scenario 'ghost'" in screen.outcome.result.message
+        assert not app.running
