@@ -32,9 +32,10 @@ class AngleKNN(ClassifierMixin, BaseEstimator):
             raise UserError(f"k-NN training angles: {exc}") from None
         self.pipeline_ = make_pipeline(
             SimpleImputer(strategy="mean"),
-            # a k-d tree query is single-threaded; brute force goes through OpenMP, whose
-            # thread hand-off cost up to 250 ms per window on busy shared cores
-            KNeighborsClassifier(self.n_neighbors, algorithm="kd_tree"))
+            # brute force is the fastest for one window (faster than a k-d tree here); it
+            # runs on OpenMP, so keep that to one thread on shared cores (the scenario
+            # does): with more, thread hand-off cost up to 250 ms per window under load
+            KNeighborsClassifier(self.n_neighbors, algorithm="brute"))
         self.pipeline_.fit(X, y)
         self.classes_ = self.pipeline_.classes_
         return self

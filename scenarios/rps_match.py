@@ -19,6 +19,8 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
+import torch
+from threadpoolctl import threadpool_limits
 
 from common.errors import UserError
 from common.settings import data_dir
@@ -311,6 +313,13 @@ def _robot_rounds(config: RPSMatchConfig, events: Events, rng: np.random.Generat
 
 
 def run(config: RPSMatchConfig, events: Events) -> Result:
+    """All stages at one thread each for torch and OpenMP (2 cores shared by many)."""
+    torch.set_num_threads(1)
+    with threadpool_limits(limits=1):
+        return _run(config, events)
+
+
+def _run(config: RPSMatchConfig, events: Events) -> Result:
     rng = np.random.default_rng(config.seed)
     result = Result("rps-match", config)
     people = config.train_subjects + config.test_subjects
