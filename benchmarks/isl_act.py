@@ -6,6 +6,11 @@ equalise, Gaussian, per-cell motion); the target is ≥ 30 frames/s at 640×480 
 Rendering is `performers.isl_signer.perform` (physics, off-screen render, camera jitter)
 at the default 320×240, the cost of making a synthetic set.
 
+Frames per CPU-second of this process (`time.process_time`) are the primary figures: on
+a machine shared with other jobs they are what one core delivers, where wall-clock rates
+(`*_wall`) drop with the load. Software GL may render on several threads; their CPU time
+is counted too.
+
     MUJOCO_GL=egl .venv/bin/python benchmarks/isl_act.py
 """
 
@@ -32,26 +37,32 @@ from recognizers.orientation_histogram import FLOW_METHODS, video_motion  # noqa
 from robots import get_robot  # noqa: E402
 
 
-def _render(engine_name: str, width: int, height: int, repeats: int = 3) -> tuple[list, float]:
+def _render(engine_name: str, width: int, height: int, repeats: int = 3
+            ) -> tuple[list, dict[str, float]]:
     performer = make_performers(1, seed=0)[0]
     with make_engine(engine_name) as engine:
         engine.load(get_robot(SIGNER))
         perform(engine, gesture("go"), performer, "bright", np.random.default_rng(0),
                 width, height)  # warm-up: the renderer's first frame sets up GL
-        start, frames, count = time.perf_counter(), [], 0
+        wall, cpu, frames, count = time.perf_counter(), time.process_time(), [], 0
         for i in range(repeats):
             frames = perform(engine, gesture(("heap", "river", "meet")[i % 3]), performer,
                              "dim", np.random.default_rng(i), width, height)
             count += len(frames)
-        return list(frames), count / (time.perf_counter() - start)
+        return list(frames), _rates(count, cpu, wall)
 
 
-def _features_fps(frames: list, method: str, repeats: int = 3) -> float:
+def _rates(count: int, cpu_start: float, wall_start: float) -> dict[str, float]:
+    return {"fps": round(count / (time.process_time() - cpu_start), 1),
+            "fps_wall": round(count / (time.perf_counter() - wall_start), 1)}
+
+
+def _features_fps(frames: list, method: str, repeats: int = 3) -> dict[str, float]:
     video_motion(frames[:3], method=method)
-    start = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     for _ in range(repeats):
         video_motion(frames, method=method)
-    return repeats * (len(frames) - 1) / (time.perf_counter() - start)
+    return _rates(repeats * (len(frames) - 1), cpu, wall)
 
 
 def main() -> None:
@@ -61,12 +72,12 @@ def main() -> None:
     for width, height in ((640, 480), (320, 240)):
         frames, fps = _render("mujoco", width, height)
         if (width, height) == (320, 240):
-            out["render_fps"]["mujoco"] = round(fps, 1)
+            out["render_fps"]["mujoco"] = fps
         key = f"{width}x{height}"
-        out["features_fps"][key] = {m: round(_features_fps(frames, m), 1) for m in FLOW_METHODS}
+        out["features_fps"][key] = {m: _features_fps(frames, m) for m in FLOW_METHODS}
     _, fps = _render("pybullet", 320, 240)
-    out["render_fps"]["pybullet"] = round(fps, 1)
-    out["realtime_640x480"] = out["features_fps"]["640x480"]["farneback"] >= 30.0
+    out["render_fps"]["pybullet"] = fps
+    out["realtime_640x480"] = out["features_fps"]["640x480"]["farneback"]["fps"] >= 30.0
     print(json.dumps(out))
 
 
