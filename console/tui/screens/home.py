@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from rich.table import Table
 from rich.text import Text
 from textual import work
 from textual.app import ComposeResult
@@ -13,17 +14,23 @@ from textual.widgets.option_list import Option
 from console.tui.catalog import COMPONENTS, Entry, component_names, describe
 
 
-def entry_prompt(entry: Entry) -> Text:
-    text = Text()
-    text.append(entry.name, style="bold")
+def entry_prompt(entry: Entry) -> Table:
+    """Name on the left; title, summary and paper indented beside it on the right."""
+    grid = Table.grid(padding=(0, 1))
+    grid.add_column(width=14, no_wrap=True, overflow="ellipsis")
+    grid.add_column(ratio=1)
+    name = Text(entry.name, style="bold")
     if entry.scenario is None:
-        text.append(f"  {entry.error or 'loading…'}", style="red" if entry.error else "dim")
-        return text
+        grid.add_row(name, Text(entry.error or "loading…",
+                                style="red" if entry.error else "dim"))
+        return grid
     s = entry.scenario
-    text.append(f"  {s.title}\n")
-    text.append(f"  {s.summary}\n", style="")
-    text.append(f"  paper: {s.paper}", style="dim italic")
-    return text
+    details = Text()
+    details.append(s.title, style="bold")
+    details.append(f"\n{s.summary}")
+    details.append(f"\npaper: {s.paper}", style="dim italic")
+    grid.add_row(name, details)
+    return grid
 
 
 class HomeScreen(Screen):

@@ -2,11 +2,20 @@
 
 from __future__ import annotations
 
+import io
+
 from conftest import wait_until
+from rich.console import Console
 from textual.widgets import OptionList
 
 from console.tui.screens.configure import ConfigureScreen
 from console.tui.screens.home import HomeScreen
+
+
+def as_text(renderable) -> str:
+    console = Console(width=100, record=True, file=io.StringIO())
+    console.print(renderable)
+    return console.export_text()
 
 
 async def test_home_lists_scenarios_with_paper_and_load_errors(app):
@@ -14,7 +23,7 @@ async def test_home_lists_scenarios_with_paper_and_load_errors(app):
         await wait_until(pilot, lambda: len(app.entries) == 2)
         assert isinstance(app.screen, HomeScreen)
         options = app.screen.query_one("#scenarios", OptionList)
-        prompts = [str(options.get_option_at_index(i).prompt) for i in
+        prompts = [as_text(options.get_option_at_index(i).prompt) for i in
                    range(options.option_count)]
         demo = next(p for p in prompts if p.startswith("demo"))
         assert "Demo scenario" in demo and "paper: none (test fixture)" in demo
