@@ -330,13 +330,17 @@ def make_executor(name: str, address: str | None = None, workers: int | None = N
 
 
 def map_jobs(executor: Executor, fn: Callable[..., Any], arg_tuples: Sequence[tuple],
-             events: Events | None = None, label: str = "job") -> list[Any]:
+             events: Events | None = None, label: str = "job", progress_offset: float = 0.0,
+             progress_total: float | None = None) -> list[Any]:
     """`[fn(*args) for args in arg_tuples]`, run on `executor`, results in input order.
 
     For a scenario's own protocol (e.g. one job per leave-one-class-out fold). Progress
-    is the sum of the jobs' own fractions; `events.cancel()` stops the jobs and raises
-    `Cancelled`; a job that fails raises `JobFailed` with its traceback.
+    is the sum of the jobs' own fractions, reported as `progress_offset + sum` of
+    `progress_total` (default: the number of jobs), so it can be one stage of a longer
+    run; `events.cancel()` stops the jobs and raises `Cancelled`; a job that fails raises
+    `JobFailed` with its traceback.
     """
+    total = len(arg_tuples) if progress_total is None else progress_total
     events = events if events is not None else Events()
     jobs = [Job(fn, tuple(args), f"{label} {i}") for i, args in enumerate(arg_tuples)]
     fractions = [0.0] * len(jobs)
@@ -346,7 +350,7 @@ def map_jobs(executor: Executor, fn: Callable[..., Any], arg_tuples: Sequence[tu
         if event.kind == "progress" and event.data["total"] > 0:
             with lock:
                 fractions[event.index] = min(1.0, event.data["done"] / event.data["total"])
-                events.progress(sum(fractions), len(jobs),
+                events.progress(progress_offset + sum(fractions), total,
                                 f"{jobs[event.index].label}: {event.data['label']}")
         elif event.kind == "log":
             events.log(f"[{jobs[event.index].label}] {event.data['message']}")
@@ -359,7 +363,8 @@ def map_jobs(executor: Executor, fn: Callable[..., Any], arg_tuples: Sequence[tu
                 raise JobFailed(f"{jobs[outcome.index].label} failed: {outcome.error}")
             values[outcome.index] = outcome.value
             fractions[outcome.index] = 1.0
-            events.progress(sum(fractions), len(jobs), f"{jobs[outcome.index].label} done")
+            events.progress(progress_offset + sum(fractions), total,
+                            f"{jobs[outcome.index].label} done")
     finally:
         outcomes.close()  # a failed job stops the others at once
     return values

@@ -38,6 +38,10 @@ def test_map_jobs_returns_results_in_order_and_forwards_progress(name, request):
     assert events.progress_calls[-1][:2] == (2.0, 2)
     assert any(label.startswith("fold 1: step") for _, _, label in events.progress_calls)
     assert events.logs.count("[fold 0] hello from the worker") == 1
+    staged = Recorder()
+    map_jobs(executor, sweep_jobs.report_progress, [(2,)], staged, progress_offset=3,
+             progress_total=10)
+    assert staged.progress_calls[-1][:2] == (4.0, 10)
     if name == "serial":
         assert set(pids) == {os.getpid()}
     else:
