@@ -79,10 +79,13 @@ class TripletCNN(ClassifierMixin, BaseEstimator):
         """
         X, y = as_images(X), np.asarray(y)
         if X_val is None:
-            counts = np.unique(y, return_counts=True)[1]
-            X, X_val, y, y_val = train_test_split(
-                X, y, test_size=self.validation_fraction, random_state=self.seed,
-                stratify=y if counts.min() >= 2 else None)
+            try:
+                X, X_val, y, y_val = train_test_split(
+                    X, y, test_size=self.validation_fraction, random_state=self.seed,
+                    stratify=y)
+            except ValueError:  # too few items per class to stratify
+                X, X_val, y, y_val = train_test_split(
+                    X, y, test_size=self.validation_fraction, random_state=self.seed)
         X_val, y_val = as_images(X_val), np.asarray(y_val)
         if len(np.unique(y)) < 2:
             raise UserError("triplet training needs at least two classes")

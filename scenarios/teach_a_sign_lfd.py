@@ -73,15 +73,15 @@ def calibrate_threshold(model: TripletCNN, images: np.ndarray, labels: np.ndarra
     dist = cosine_distances(model.transform(images))
     labels = np.asarray(labels)
     classes = sorted(set(labels.tolist()))
-    if len(classes) < 2 or min(np.sum(labels == c) for c in classes) < 2:
-        raise UserError("threshold calibration needs ≥ 2 examples of ≥ 2 signs")
+    if len(classes) < 2 or max(np.sum(labels == c) for c in classes) < 2:
+        raise UserError("threshold calibration needs ≥ 2 signs, one with ≥ 2 examples")
     rng = np.random.default_rng(seed)
     known, unknown = [], []
     for _ in range(draws):
         gallery = {c: rng.choice(np.flatnonzero(labels == c)) for c in classes}
         chosen = set(gallery.values())
         for i in range(len(labels)):
-            if i in chosen:
+            if i in chosen:  # a sign with a single example has no known query
                 continue
             known.append(dist[i, gallery[labels[i]]])
             unknown.append(min(dist[i, g] for c, g in gallery.items() if c != labels[i]))

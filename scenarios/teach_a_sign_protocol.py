@@ -59,10 +59,11 @@ def baseline_distances(demos: Demos, dtw_step: int) -> dict[str, np.ndarray]:
 def _split(demos: Demos, keep: np.ndarray, fraction: float, seed: int
            ) -> tuple[np.ndarray, np.ndarray]:
     labels = demos.labels[keep]
-    counts = {c: int(np.sum(labels == c)) for c in set(labels.tolist())}
-    stratify = labels if min(counts.values()) >= 2 else None
-    train, val = train_test_split(keep, test_size=fraction, stratify=stratify,
-                                  random_state=seed)
+    try:
+        train, val = train_test_split(keep, test_size=fraction, stratify=labels,
+                                      random_state=seed)
+    except ValueError:  # too few items per class to stratify: a plain random split
+        train, val = train_test_split(keep, test_size=fraction, random_state=seed)
     return np.sort(train), np.sort(val)
 
 
