@@ -128,10 +128,10 @@ class HriApp(App):
         """Cancel every run, wait for its worker to stop, then exit."""
         for screen in self.screen_stack:
             getattr(screen, "before_quit", lambda: None)()
-        if self.running:
-            self.notify("stopping the running work…", timeout=3)
-            for work in list(self.running):
-                work.cancel()
+        for work in list(self.running):
+            work.cancel()
+        if any(worker.is_running for worker in self.workers):
+            self.notify("waiting for background work to stop…", timeout=30)
         for worker in list(self.workers):
             # a failed run was already reported; all that matters here is that it stopped
             with contextlib.suppress(WorkerFailed, WorkerCancelled, WorkerError):
