@@ -1,9 +1,11 @@
 """Euclidean nearest-mean classifier (paper §3.2) and the 1-NN it is compared with.
 
 The paper keeps one mean feature vector per gesture class and assigns a test gesture to
-the class whose mean is nearest in Euclidean distance. `NearestMeanClassifier` is
-scikit-learn's `NearestCentroid` with that metric plus `distances`, because `hri
-classify` prints how far the winning mean is. `OneNearestNeighbour` keeps every training
+the class whose mean is nearest in Euclidean distance. `NearestMeanClassifier` computes
+what scikit-learn's `NearestCentroid` does with that metric (the class means, checked
+equal in the tests) without its within-class spread, which it does not need and which
+warns when a class has one training video; it adds `distances`, because `hri classify`
+prints how far the winning mean is. `OneNearestNeighbour` keeps every training
 sample instead (scikit-learn's `KNeighborsClassifier`, k = 1): it can follow a class
 whose samples form several clusters (performers who sign differently) but also follows
 any single outlier.
@@ -14,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.distance import cdist
 from sklearn.base import BaseEstimator, ClassifierMixin
-from sklearn.neighbors import KNeighborsClassifier, NearestCentroid
+from sklearn.neighbors import KNeighborsClassifier
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 
@@ -42,9 +44,8 @@ class NearestMeanClassifier(ClassifierMixin, BaseEstimator):
 
     def fit(self, X: np.ndarray, y: np.ndarray) -> NearestMeanClassifier:
         X, y = validate_data(self, X, y)
-        self.centroids_model_ = NearestCentroid(metric="euclidean").fit(X, y)
-        self.classes_ = self.centroids_model_.classes_
-        self.means_ = self.centroids_model_.centroids_
+        self.classes_, index = np.unique(y, return_inverse=True)
+        self.means_ = np.stack([X[index == k].mean(axis=0) for k in range(len(self.classes_))])
         return self
 
     def distances(self, X: np.ndarray) -> np.ndarray:

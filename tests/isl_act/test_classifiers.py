@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from sklearn.neighbors import NearestCentroid
 
 import recognizers
 from common.errors import UserError
@@ -25,6 +26,13 @@ def test_nearest_mean_on_a_toy_set():
     np.testing.assert_allclose(model.means_, [[0.0, 1.0], [10.0, 1.0]])
     np.testing.assert_allclose(model.distances([[3.0, 5.0]]), [[5.0, np.hypot(7, 4)]])
     assert model.predict([[4.9, 1.0], [5.1, 1.0]]).tolist() == ["a", "b"]
+
+
+def test_nearest_mean_agrees_with_sklearn_nearest_centroid():
+    X, y = NearestMeanClassifier.example_data(1)
+    ours, theirs = NearestMeanClassifier().fit(X, y), NearestCentroid().fit(X, y)
+    np.testing.assert_allclose(ours.means_, theirs.centroids_)
+    np.testing.assert_array_equal(ours.predict(X), theirs.predict(X))
 
 
 def test_nearest_mean_and_1nn_disagree_where_a_class_has_an_outlier():
