@@ -17,6 +17,7 @@ import numpy as np
 from scipy.spatial.distance import cdist
 from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.neighbors import KNeighborsClassifier
+from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 
@@ -44,6 +45,7 @@ class NearestMeanClassifier(ClassifierMixin, BaseEstimator):
 
     def fit(self, X: np.ndarray, y: np.ndarray) -> NearestMeanClassifier:
         X, y = validate_data(self, X, y)
+        check_classification_targets(y)
         self.classes_, index = np.unique(y, return_inverse=True)
         self.means_ = np.stack([X[index == k].mean(axis=0) for k in range(len(self.classes_))])
         return self
