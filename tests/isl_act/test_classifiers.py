@@ -16,7 +16,7 @@ from recognizers.orientation_histogram import OrientationHistogramFeatures
 
 @pytest.mark.parametrize("name", ["nearest-mean", "1nn"])
 def test_registered_and_conformant(name):
-    check_recognizer(recognizers.get(name)())
+    check_recognizer(recognizers.get(name)(), sklearn_checks=True)
 
 
 def test_nearest_mean_on_a_toy_set():
