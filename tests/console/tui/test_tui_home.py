@@ -68,13 +68,17 @@ async def test_palette_command_opens_the_scenario(app):
 
 
 def test_hri_tui_is_registered_and_rejects_unknown_scenarios():
+    import argparse
+
     import pytest
 
     from common.errors import UserError
-    from console.cli import build_parser
+    from console.commands import tui
     from console.tui.app import HriApp
 
-    args = build_parser().parse_args(["tui", "--runs-dir", "x"])
-    assert args.handler.__name__ == "_tui" and args.scenario is None
+    parser = argparse.ArgumentParser()
+    tui.register(parser.add_subparsers())
+    args = parser.parse_args(["tui", "rps-match", "--runs-dir", "x"])
+    assert args.handler.__name__ == "_tui" and args.scenario == "rps-match"
     with pytest.raises(UserError, match="unknown scenario 'nope'"):
         HriApp(scenario="nope")

@@ -5,9 +5,12 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 from conftest import wait_until
 
 from console.tui.screens.play import PlayScreen
+
+pytestmark = pytest.mark.slow  # renders the uHand on MuJoCo
 
 
 async def open_play(app, pilot) -> PlayScreen:

@@ -5,11 +5,14 @@ from __future__ import annotations
 import json
 import threading
 
+import pytest
 from conftest import wait_until
 from textual.widgets import DataTable
 
 from console.tui.screens.run import RunScreen
 from console.tui.widgets.results_tabs import ResultsTabs
+
+pytestmark = pytest.mark.slow  # each run starts a scenario process
 
 
 async def start(app, pilot, **values) -> RunScreen:
