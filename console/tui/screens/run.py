@@ -73,6 +73,9 @@ class RunScreen(Screen):
         yield Footer()
 
     def on_mount(self) -> None:
+        self.query_one(RichLog).write(Text(
+            f"starting {self.scenario.name}; its run directory is written under "
+            f"{short_path(self.app.runs_dir)}/ when it ends (c cancels)", style="dim"))
         self.app.running.add(self.events)
         self.app.run_worker(self._work, thread=True, group="run", exit_on_error=False,
                             name=f"run {self.scenario.name}")
