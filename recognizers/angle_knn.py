@@ -12,7 +12,6 @@ import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.impute import SimpleImputer
 from sklearn.neighbors import KNeighborsClassifier
-from sklearn.pipeline import make_pipeline
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from common.errors import UserError
@@ -30,14 +29,12 @@ class AngleKNN(ClassifierMixin, BaseEstimator):
             X, y = validate_data(self, X, y, dtype=float)
         except ValueError as exc:
             raise UserError(f"k-NN training angles: {exc}") from None
-        self.pipeline_ = make_pipeline(
-            SimpleImputer(strategy="mean"),
-            # brute force is the fastest for one window (faster than a k-d tree here); it
-            # runs on OpenMP, so keep that to one thread on shared cores (the scenario
-            # does): with more, thread hand-off cost up to 250 ms per window under load
-            KNeighborsClassifier(self.n_neighbors, algorithm="brute"))
-        self.pipeline_.fit(X, y)
-        self.classes_ = self.pipeline_.classes_
+        self.imputer_ = SimpleImputer(strategy="mean").fit(X)
+        # brute force is the fastest for one window (faster than a k-d tree here); it
+        # runs on OpenMP, so keep that to one thread on shared cores (the scenario
+        # does): with more, thread hand-off cost up to 250 ms per window under load
+        self.knn_ = KNeighborsClassifier(self.n_neighbors, algorithm="brute").fit(X, y)
+        self.classes_ = self.knn_.classes_
         return self
 
     @classmethod
@@ -55,7 +52,7 @@ class AngleKNN(ClassifierMixin, BaseEstimator):
             X = validate_data(self, X, reset=False, dtype=float, ensure_all_finite=finite)
         except ValueError as exc:
             raise UserError(f"k-NN angles: {exc}") from None
-        return self.pipeline_.predict_proba(X)
+        return self.knn_.predict_proba(self.imputer_.transform(X) if np.isnan(X).any() else X)
 
     def predict(self, X: np.ndarray) -> np.ndarray:
         proba = self.predict_proba(X)  # checks fitted before classes_ is read
