@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from textual.app import ComposeResult
 from textual.binding import Binding
@@ -34,10 +35,12 @@ class ConfigureScreen(Screen):
         Binding("escape", "app.back", "Back"),
     ]
 
-    def __init__(self, scenario: Scenario) -> None:
+    def __init__(self, scenario: Scenario, config: Any = None) -> None:
+        """`config`: start from these values (a past run's) instead of a preset."""
         super().__init__()
         self.scenario = scenario
-        self.preset = initial_preset(scenario)
+        self.preset = initial_preset(scenario) if config is None else DEFAULTS
+        self.initial = config
 
     def compose(self) -> ComposeResult:
         s = self.scenario
@@ -49,7 +52,8 @@ class ConfigureScreen(Screen):
             yield Button("Run ▶", id="run", variant="success", compact=True)
             yield Button("Load", id="load", compact=True)
             yield Button("Save", id="save", compact=True)
-        yield ConfigForm(s.config_class, self._preset_config(self.preset), id="form")
+        initial = self.initial if self.initial is not None else self._preset_config(self.preset)
+        yield ConfigForm(s.config_class, initial, id="form")
         yield Footer()
 
     def on_mount(self) -> None:

@@ -9,6 +9,7 @@ from textual.binding import Binding
 from textual.screen import Screen
 from textual.widgets import DataTable, Footer, Header, Static
 
+from common.errors import UserError
 from console.tui.run_summary import RunSummary, list_summaries
 from console.tui.views.cells import fmt
 
@@ -20,6 +21,7 @@ class RunsScreen(Screen):
         Binding("enter", "open", "Open"),
         Binding("space", "mark", "Mark"),
         Binding("c", "compare", "Compare"),
+        Binding("e", "repeat", "Edit & re-run"),
         Binding("g", "refresh", "Refresh"),
         Binding("escape", "app.back", "Back"),
     ]
@@ -86,6 +88,24 @@ class RunsScreen(Screen):
     def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
         event.stop()
         self.action_open()
+
+    def action_repeat(self) -> None:
+        """Configure the cursor's scenario with that run's config, to change and re-run."""
+        from console.tui.screens.configure import ConfigureScreen
+        from scenarios.config import build_config
+
+        index = self._cursor()
+        if index is None:
+            return
+        run = self.runs[index]
+        try:
+            scenario = self.app.scenario(run.scenario)
+            config = build_config(scenario.config_class, run.data.get("config") or {},
+                                  where=str(run.path / "results.json"))
+        except UserError as exc:
+            self.notify(str(exc), severity="error", timeout=8)
+            return
+        self.app.push_screen(ConfigureScreen(scenario, config))
 
     def action_mark(self) -> None:
         index = self._cursor()

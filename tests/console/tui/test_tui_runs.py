@@ -86,3 +86,29 @@ async def test_mark_two_and_compare_shows_metric_deltas(app, runs_dir):
         assert round(deltas["accuracy"]["B − A"], 6) == -0.1  # newest (0.6) is A
         config = compare.query_one("#config-diff").rows
         assert config == [{"field": "episodes", "A": "3", "B": "2"}]
+
+
+async def test_e_opens_configure_with_the_runs_config(app, runs_dir):
+    from textual.widgets import Input
+
+    from console.tui.screens.configure import ConfigureScreen
+
+    make_runs(runs_dir, 7)
+    async with app.run_test(size=(80, 24)) as pilot:
+        await open_runs(app, pilot)
+        await pilot.press("e")
+        await pilot.pause()
+        assert isinstance(app.screen, ConfigureScreen)
+        assert app.screen.query_one("#field-episodes", Input).value == "7"
+
+
+async def test_e_on_a_run_of_an_unknown_scenario_notifies(app, runs_dir):
+    (runs_dir / "20260101T000000.0Z-gone").mkdir(parents=True)
+    (runs_dir / "20260101T000000.0Z-gone" / "results.json").write_text(
+        '{"scenario": "gone", "status": "ok", "config": {}, "metrics": {}, "tables": {}}')
+    async with app.run_test(size=(80, 24)) as pilot:
+        screen = await open_runs(app, pilot)
+        await pilot.press("e")
+        await pilot.pause()
+        assert app.screen is screen
+        assert any("unknown scenario 'gone'" in n.message for n in app._notifications)
