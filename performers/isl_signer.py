@@ -15,6 +15,8 @@ millimetres that is what the camera sees, and it keeps the renderer's camera fix
 
 from __future__ import annotations
 
+import os
+import tempfile
 from dataclasses import dataclass
 from functools import cache
 
@@ -138,9 +140,10 @@ def reach_table() -> RegularGridInterpolator:
     if table is None or table.shape != shape or not np.all(np.isfinite(table)):
         table = _solve_reach_table()
         path.parent.mkdir(parents=True, exist_ok=True)
-        partial = path.with_name(path.name + ".partial.npy")
-        np.save(partial, table)
-        partial.replace(path)
+        fd, partial = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=".npy", dir=path.parent)
+        with os.fdopen(fd, "wb") as fh:
+            np.save(fh, table)
+        os.replace(partial, path)  # atomic: a concurrent reader sees the old or the new
     return RegularGridInterpolator((GRID_LATERAL, GRID_UP), table)
 
 

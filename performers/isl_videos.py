@@ -16,6 +16,7 @@ from __future__ import annotations
 import hashlib
 import json
 import shutil
+import tempfile
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -106,15 +107,21 @@ def cached_isl_videos(spec: VideoSetSpec, progress: Progress | None = None,
                       ) -> tuple[Path, list[VideoEntry]]:
     """The folder of `spec`'s videos in the user cache, rendering it on first use.
 
-    Rendered into a temporary folder and renamed when complete, so an interrupted run
-    never leaves a half set that a later run would trust.
+    Rendered into a private temporary folder and renamed when complete, so an interrupted
+    run never leaves a half set that a later run would trust, and two processes rendering
+    the same set at once (two terminals, a test run beside `make run`) never write into
+    each other's files: the first to finish wins, the other's copy is dropped.
     """
     folder = cache_dir() / "isl-videos" / spec.key()
-    if (folder / MANIFEST).is_file():
-        return folder, read_manifest(folder)
-    partial = folder.with_name(folder.name + ".partial")
-    shutil.rmtree(partial, ignore_errors=True)
-    write_isl_videos(partial, spec, progress, check_cancelled)
-    shutil.rmtree(folder, ignore_errors=True)
-    partial.rename(folder)
+    if not (folder / MANIFEST).is_file():
+        folder.parent.mkdir(parents=True, exist_ok=True)
+        partial = Path(tempfile.mkdtemp(prefix=f".{folder.name}-", dir=folder.parent))
+        try:
+            write_isl_videos(partial, spec, progress, check_cancelled)
+            partial.rename(folder)
+        except OSError:
+            if not (folder / MANIFEST).is_file():
+                raise
+        finally:
+            shutil.rmtree(partial, ignore_errors=True)
     return folder, read_manifest(folder)

@@ -7,6 +7,8 @@ taken from it, so 18 and 36 bins are compared on identical flow.
 
 from __future__ import annotations
 
+import shutil
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -103,7 +105,14 @@ def default_model(progress: Progress | None = None) -> IslModel:
     motions, _ = set_motion(videos, DEFAULT_FEATURES, progress)
     X = histograms(motions, DEFAULT_FEATURES.bins, DEFAULT_FEATURES.min_magnitude)
     model = IslModel(DEFAULT_FEATURES, "nearest-mean", X, videos.labels, videos.frame_size)
-    partial = folder.with_name(folder.name + ".partial")
-    model.save(partial)
-    partial.rename(folder)
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    partial = Path(tempfile.mkdtemp(prefix=f".{folder.name}-", dir=folder.parent))
+    try:
+        model.save(partial)
+        partial.rename(folder)  # another process may have won the race: theirs is as good
+    except OSError:
+        if not folder.is_dir():
+            raise
+    finally:
+        shutil.rmtree(partial, ignore_errors=True)
     return model
