@@ -30,9 +30,9 @@ _LENGTH = struct.Struct(">I")
 
 
 def _plain(value: Any) -> Any:
-    """numpy scalars in tables become plain JSON numbers."""
-    if hasattr(value, "item"):
-        return value.item()
+    """numpy scalars (and, leniently, arrays) in tables become plain JSON values."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
     raise TypeError(f"not JSON-serialisable: {type(value).__name__}")
 
 
@@ -102,10 +102,11 @@ class PipeEvents(Recorder):
 
 
 def _watch_cancel(events: PipeEvents) -> None:
+    """`cancel` on stdin cancels; so does stdin closing (the TUI is gone)."""
     for line in sys.stdin:
         if line.strip() == "cancel":
-            events.cancel()
-            return
+            break
+    events.cancel()
 
 
 def main() -> None:

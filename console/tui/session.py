@@ -88,8 +88,8 @@ def _stop(process: subprocess.Popen) -> None:
     try:
         process.stdin.write(b"cancel\n")
         process.stdin.flush()
-    except (BrokenPipeError, ValueError, OSError):
-        return  # already gone
+    except (ValueError, OSError):
+        return  # already gone (BrokenPipeError is an OSError)
     try:
         process.wait(KILL_AFTER_S)
     except subprocess.TimeoutExpired:
@@ -133,6 +133,8 @@ def execute_in_child(scenario: Scenario, target: str, config: Any, events: Recor
             _relay(header, payload, events)
     process.wait()
     logger.join(timeout=2)
+    for pipe in (process.stdin, process.stdout, process.stderr):
+        pipe.close()
     if done is None:  # the child died (killed, or crashed before writing its run)
         status = "cancelled" if events.cancelled else "failed"
         message = f"the scenario's process ended with exit code {process.returncode}"
