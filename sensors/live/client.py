@@ -224,11 +224,11 @@ class StreamClient(ABC, Generic[T]):
                 self._connects += 1
                 self._connected_at = time.perf_counter()
                 self._fresh = True
+                frames_before = self._frames
             try:
                 self._on_connect(connection)
                 self._set_state("connected", "")
-                if self._pump(connection):
-                    delay = self.backoff
+                self._pump(connection)
             except EndOfStream:
                 self._set_state("ended", "end of stream")
                 return
@@ -240,12 +240,13 @@ class StreamClient(ABC, Generic[T]):
                 self._set_state("disconnected", str(exc) or type(exc).__name__)
             finally:
                 connection.close()
+            if self._frames > frames_before:
+                delay = self.backoff  # it worked for a while: the first retry is quick
             self._stop.wait(delay)
             delay = min(delay * 2, self.backoff_max)
 
-    def _pump(self, connection: Connection) -> bool:
-        """Read until the connection fails or the client closes; True if a frame arrived."""
-        got = False
+    def _pump(self, connection: Connection) -> None:
+        """Read until the connection fails or the client closes."""
         while not self._stop.is_set():
             try:
                 messages = connection.receive(self.poll)
@@ -253,8 +254,7 @@ class StreamClient(ABC, Generic[T]):
                 self._check_stall()
                 continue
             for message in messages:
-                got |= self._accept(message)
-        return got
+                self._accept(message)
 
     def _check_stall(self) -> None:
         quiet = self._quiet(time.perf_counter())
@@ -265,7 +265,7 @@ class StreamClient(ABC, Generic[T]):
         if self.drop_after is not None and quiet > self.drop_after:
             raise ConnectionError(f"stalled for {quiet:.1f}s, reconnecting")
 
-    def _accept(self, message: object) -> bool:
+    def _accept(self, message: object) -> None:
         try:
             if message is OVERSIZED:
                 raise ValueError("message longer than the limit without a delimiter")
@@ -274,14 +274,14 @@ class StreamClient(ABC, Generic[T]):
             raise
         except ValueError as exc:
             self._count_malformed(str(exc))
-            return False
+            return
         if value is None:
-            return False
+            return
         stamp = self._stamp(value)
         if stamp is not None:
             value = self._ordered(value, stamp)
             if value is None:
-                return False
+                return
         now = time.perf_counter()
         with self._lock:
             seq = self._frames
@@ -291,7 +291,6 @@ class StreamClient(ABC, Generic[T]):
         self.ring.put(Sample(value, seq, now))
         if self._state != "connected":
             self._set_state("connected", "")
-        return True
 
     def _ordered(self, value: T, stamp: int) -> T | None:
         """Keep device timestamps increasing: rebase a restarted clock, drop regressions."""

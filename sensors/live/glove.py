@@ -73,6 +73,8 @@ def _is_number(token: str) -> bool:
 def split_prefix(text: str) -> tuple[int | None, list[str]]:
     """(avatar index or None, value tokens) of one frame; the prefix is optional."""
     tokens = text.split()
+    if tokens and tokens[-1] == "||":  # a frame passed with its terminator
+        tokens.pop()
     if len(tokens) >= 2 and tokens[0].isdigit() and not _is_number(tokens[1]):
         return int(tokens[0]), tokens[2:]
     if tokens and not _is_number(tokens[0]):

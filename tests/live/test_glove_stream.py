@@ -82,5 +82,6 @@ def test_prefix_forms():
     assert split_prefix("Avatar00 1 2") == (None, ["1", "2"])
     assert split_prefix("1 2") == (None, ["1", "2"])
     assert parse_axis_frame("3 Avatar03 1.5 -2 ", 2).tolist() == [1.5, -2.0]
+    assert parse_axis_frame("0 Avatar00 1.5 -2 ||", 2).tolist() == [1.5, -2.0]
     with pytest.raises(ValueError, match="expected 3 values"):
         parse_axis_frame("0 Avatar00 1 2", 3)
