@@ -85,3 +85,11 @@ def test_prefix_forms():
     assert parse_axis_frame("0 Avatar00 1.5 -2 ||", 2).tolist() == [1.5, -2.0]
     with pytest.raises(ValueError, match="expected 3 values"):
         parse_axis_frame("0 Avatar00 1 2", 3)
+
+
+def test_a_udp_port_already_taken_is_reported_not_shared():
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as taken:
+        taken.bind(("127.0.0.1", 0))
+        with _client(taken.getsockname()[1], "glove+udp").start() as client:
+            assert wait_until(lambda: "in use" in client.status().last_error)
+            assert client.status().state == "disconnected"
