@@ -7,7 +7,7 @@
   timed and multiplied by 16 (`--full` runs all 16 folds instead)
 
 Targets: recognition under 5 ms; the full protocol under 20 minutes on 2 cores.
-`python benchmarks/teach_a_sign.py [--full]`
+`python benchmarks/teach_a_sign.py [--full | --no-protocol]`
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ def _median_ms(fn, repeats: int) -> float:
     return 1000 * float(np.median(times))
 
 
-def main(full: bool) -> dict:
+def main(full: bool, protocol: bool = True) -> dict:
     torch.set_num_threads(1)
     rng = np.random.default_rng(0)
     X = rng.normal(size=(64, 12, 50)).astype(np.float32)
@@ -67,6 +67,15 @@ def main(full: bool) -> dict:
         opt.step()
     triplets_per_s = steps * 128 / (time.perf_counter() - start)
 
+    figures = {
+        "embedding_ms_per_demo": round(embed_ms, 3),
+        "recognition_ms_1000_signs": round(recognize_ms, 3),
+        "training_triplets_per_s": round(triplets_per_s, 1),
+        "parameters": count_parameters(net),
+        "threads": torch.get_num_threads(),
+    }
+    if not protocol:
+        return figures
     scenario = get("teach-a-sign")
     folds = 16 if full else 1
     config = scenario.make_config("paper", overrides={
@@ -74,18 +83,13 @@ def main(full: bool) -> dict:
     start = time.perf_counter()
     result = scenario.run(config, Events())
     protocol_s = (time.perf_counter() - start) * (16 / folds)
-    return {
-        "embedding_ms_per_demo": round(embed_ms, 3),
-        "recognition_ms_1000_signs": round(recognize_ms, 3),
-        "training_triplets_per_s": round(triplets_per_s, 1),
-        "parameters": count_parameters(net),
+    return figures | {
         "protocol_16fold_s": round(protocol_s, 1),
         "protocol_measured_folds": folds,
         "protocol_epochs_first_fold": len(result.figures["learning_curves"].series[0].x),
         "cnn_test_4way_first_folds": result.metrics.get("cnn.test.4way"),
-        "threads": torch.get_num_threads(),
     }
 
 
 if __name__ == "__main__":
-    print(json.dumps(main("--full" in sys.argv[1:])))
+    print(json.dumps(main("--full" in sys.argv[1:], "--no-protocol" not in sys.argv[1:])))

@@ -83,6 +83,7 @@ class TeachASignConfig:
 PRESETS = {
     "quick": {"performers": 6, "folds": 4, "strict_folds": 1, "performer_folds": 1,
               "rounds": 300, "eval_repeats": 2, "width": 8, "learning_rate": 0.05,
+              "anchor_repeats": 3,
               "max_epochs": 40, "dtw_step": 3, "episodes": 3},
     "paper": {},
 }
