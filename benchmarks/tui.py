@@ -92,20 +92,22 @@ def first_paint(runs_dir: Path, command: str, repeats: int = 3) -> list[float]:
     """Seconds from starting `command` in a 100×30 tmux terminal to the painted Home."""
     times = []
     for _ in range(repeats):
-        session = f"hri-bench-{uuid.uuid4().hex[:8]}"
+        # a private tmux server per start: no race with a server that is shutting down,
+        # and nobody else's sessions are touched
+        tmux = ["tmux", "-L", f"hri-bench-{uuid.uuid4().hex[:8]}"]
         t0 = time.perf_counter()
-        subprocess.run(["tmux", "new-session", "-d", "-s", session, "-x", "100", "-y", "30",
+        subprocess.run([*tmux, "new-session", "-d", "-s", "bench", "-x", "100", "-y", "30",
                         f"env HRI_RUNS_DIR={runs_dir} {command}"], check=True)
         try:
             while time.perf_counter() - t0 < 30:
-                shown = subprocess.run(["tmux", "capture-pane", "-p", "-t", session],
+                shown = subprocess.run([*tmux, "capture-pane", "-p", "-t", "bench"],
                                        capture_output=True, text=True).stdout
                 if "Scenarios — Enter" in shown:
                     times.append(time.perf_counter() - t0)
                     break
                 time.sleep(0.01)
         finally:
-            subprocess.run(["tmux", "kill-session", "-t", session], capture_output=True)
+            subprocess.run([*tmux, "kill-server"], capture_output=True)
     return times
 
 

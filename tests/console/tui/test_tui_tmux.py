@@ -23,8 +23,11 @@ pytestmark = [
 HRI = Path(sys.executable).with_name("hri")
 
 
+SOCKET = f"hri-test-{uuid.uuid4().hex[:8]}"  # a private tmux server: others' are untouched
+
+
 def tmux(*args: str) -> str:
-    return subprocess.run(["tmux", *args], check=True, capture_output=True,
+    return subprocess.run(["tmux", "-L", SOCKET, *args], check=True, capture_output=True,
                           text=True).stdout
 
 
@@ -33,7 +36,7 @@ def screen(session: str) -> str:
 
 
 def alive(session: str) -> bool:
-    return subprocess.run(["tmux", "has-session", "-t", session],
+    return subprocess.run(["tmux", "-L", SOCKET, "has-session", "-t", session],
                           capture_output=True).returncode == 0
 
 
@@ -55,8 +58,8 @@ def test_hri_tui_runs_a_scenario_in_a_real_terminal(tmp_path: Path):
          f"cd {os.getcwd()} && env {env} {HRI} tui robot-gallery")
     try:
         # a detached session's first window may start at the 80×24 default size
-        subprocess.run(["tmux", "resize-window", "-t", session, "-x", "100", "-y", "30"],
-                       capture_output=True)
+        subprocess.run(["tmux", "-L", SOCKET, "resize-window", "-t", session, "-x", "100",
+                        "-y", "30"], capture_output=True)
         wait_for(session, "robots list", timeout=60)  # the Configure form painted
         # the first field is focused with its text selected: typing replaces it
         for keys in (["u", "h", "a", "n", "d"], ["Tab"], list("mujoco"), ["C-r"]):
@@ -76,4 +79,4 @@ def test_hri_tui_runs_a_scenario_in_a_real_terminal(tmp_path: Path):
             time.sleep(0.2)
         assert not alive(session), "q did not quit the app"
     finally:
-        subprocess.run(["tmux", "kill-session", "-t", session], capture_output=True)
+        subprocess.run(["tmux", "-L", SOCKET, "kill-server"], capture_output=True)
