@@ -143,7 +143,7 @@ class OrientationHistogramFeatures(BaseEstimator, TransformerMixin):
     """
 
     def __init__(self, bins: int = 18, cell_width: int = 60, cell_height: int = 40,
-                 flow: str = "farneback", min_magnitude: float = 0.25, sigma: float = 1.0):
+                 flow: str = "farneback", min_magnitude: float = 2.0, sigma: float = 1.0):
         self.bins = bins
         self.cell_width = cell_width
         self.cell_height = cell_height

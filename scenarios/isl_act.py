@@ -201,7 +201,7 @@ def _demo(config: IslActConfig, videos: VideoSet, X: np.ndarray, pred: np.ndarra
 
 
 def _quick() -> dict:
-    return {"per_gesture": 4, "performers": 4, "fps": 8.0, "demo_videos": 2}
+    return {"per_gesture": 4, "performers": 4, "fps": 10.0, "demo_videos": 2}
 
 
 SCENARIO = Scenario(
