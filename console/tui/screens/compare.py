@@ -22,6 +22,9 @@ class CompareScreen(Screen):
         yield Header()
         yield Static(f"A: {self.a.path.name} ({self.a.status})", classes="heading")
         yield Static(f"B: {self.b.path.name} ({self.b.status})", classes="heading")
+        if self.a.scenario != self.b.scenario:
+            yield Static(f"different scenarios ({self.a.scenario}, {self.b.scenario}): "
+                         "only metrics with the same name are compared", classes="status")
         yield TablePane("metrics", metric_deltas(self.a, self.b), id="deltas")
         differences = config_differences(self.a, self.b)
         yield Static("config fields that differ" if differences else

@@ -52,5 +52,6 @@ class TablePane(Vertical):
             table.add_columns(*view.columns)
             table.add_rows(view.rows)
         self.view = view
-        caption = f"{view.kind}: {view.caption}" if view.caption else view.kind
-        self.query_one(".caption", Static).update(Text(caption, style="dim"))
+        caption = self.query_one(".caption", Static)
+        caption.update(Text(f"{view.kind}: {view.caption}", style="dim"))
+        caption.display = bool(view.caption)  # a table shown as it came needs no legend
