@@ -6,7 +6,9 @@ preset's budget (synthetic glove data). Wall times are reported as speed-ups ove
 the serial run's validation losses bit for bit; then the per-job overhead of each
 executor on trivial jobs (`operator.add`), once its workers are up, and its start-up
 time. Parallel runs are timed twice: from nothing (pool start, worker imports) and on
-warm workers. Prints one JSON object. Run: `python benchmarks/sweeps.py` (or `make bench`).
+warm workers; each fold's own CPU seconds are measured too, because on a crowded machine
+the wall time says more about the crowd than about the executor. Prints one JSON object.
+Run: `python benchmarks/sweeps.py` (or `make bench`).
 Figures, not assertions; the load average is printed because other work on the
 machine slows the parallel runs more than the serial one.
 """
@@ -34,12 +36,14 @@ WORKERS = 2
 TRIVIAL_JOBS = 40
 
 
-def fit_fold(config, X, y, X_val, y_val) -> np.ndarray:
-    """One fold's training, as teach-a-sign runs it; the validation-loss curve back."""
+def fit_fold(config, X, y, X_val, y_val) -> tuple[np.ndarray, float]:
+    """One fold's training, as teach-a-sign runs it: its validation-loss curve and the
+    CPU seconds it took (of its own thread, which other processes do not inflate)."""
     from scenarios.teach_a_sign import _model
 
+    cpu = time.thread_time()
     model = _model(config).fit(X, y, X_val, y_val)
-    return np.array(model.history_["val_loss"])
+    return np.array(model.history_["val_loss"]), time.thread_time() - cpu
 
 
 def fold_jobs() -> list[tuple]:
@@ -62,14 +66,18 @@ def warm_up(seconds: float) -> int:
 
 
 def timed_folds(name: str, jobs: list[tuple]) -> tuple[dict, list[np.ndarray]]:
-    """Wall time from nothing to all folds done, and of the folds alone on warm workers."""
+    """Wall time from nothing to all folds done, of the folds alone on warm workers, and
+    the folds' CPU seconds."""
     t0 = time.perf_counter()
     with make_executor(name, workers=WORKERS) as executor:
         map_jobs(executor, warm_up, [(1.0,)] * executor.workers)
         ready = time.perf_counter()
-        curves = map_jobs(executor, fit_fold, jobs)
+        done = map_jobs(executor, fit_fold, jobs)
         end = time.perf_counter()
-    return {"total_s": end - t0, "warm_s": end - ready, "startup_s": ready - t0}, curves
+    cpu = sum(c for _, c in done)
+    return {"total_s": end - t0, "warm_s": end - ready, "startup_s": ready - t0,
+            "cpu_per_fold_s": cpu / len(done), "cores_obtained": cpu / (end - ready)
+            }, [curve for curve, _ in done]
 
 
 def trivial_overhead(name: str) -> dict:
@@ -89,7 +97,9 @@ def main() -> None:
     serial, serial_curves = timed_folds("serial", jobs)
     out: dict = {"benchmark": "sweeps", "cores": os.cpu_count(), "workers": WORKERS,
                  "cells": f"{FOLDS} teach-a-sign quick-preset leave-one-class-out folds",
-                 "serial_s": round(serial["warm_s"], 2)}
+                 "serial_s": round(serial["warm_s"], 2),
+                 "serial_cpu_per_fold_s": round(serial["cpu_per_fold_s"], 2),
+                 "serial_cores_obtained": round(serial["cores_obtained"], 2)}
     for name in ("local", "dask"):
         times, curves = timed_folds(name, jobs)
         out[name] = {
@@ -98,13 +108,19 @@ def main() -> None:
             "folds_on_warm_workers_s": round(times["warm_s"], 2),
             "speedup_vs_serial": round(serial["warm_s"] / times["total_s"], 2),
             "speedup_vs_serial_warm": round(serial["warm_s"] / times["warm_s"], 2),
+            "cpu_per_fold_s": round(times["cpu_per_fold_s"], 2),
+            "cores_obtained": round(times["cores_obtained"], 2),
+            # what 2 free cores would give: 2 folds at a time, each at this CPU cost
+            "projected_speedup_on_2_free_cores": round(
+                WORKERS * serial["cpu_per_fold_s"] / times["cpu_per_fold_s"], 2),
             "identical_to_serial": all(np.array_equal(a, b) for a, b in
                                        zip(serial_curves, curves, strict=True))}
     out["trivial_jobs"] = {name: trivial_overhead(name) for name in ("serial", "local", "dask")}
     out["load_average_start_end"] = [round(load_start, 2), round(os.getloadavg()[0], 2)]
     out["note"] = ("measured on the 2-core machine shared with 4 other engineers' jobs "
-                   "(see load_average): 2 workers get well under 2 cores, so speed-ups are "
-                   "lower bounds")
+                   "(see load_average and cores_obtained): the wall-time speed-ups are what "
+                   "this crowded machine gave; CPU seconds per fold do not depend on the "
+                   "crowd, so the projection is what 2 free cores give")
     print(json.dumps(out))
 
 
