@@ -21,6 +21,8 @@ class FigurePlot(PlotextPlot):
         self.figure: Figure | None = None
 
     def show(self, figure: Figure) -> None:
+        if figure == self.figure:
+            return
         self.figure = figure
         plt = self.plt
         plt.clear_figure()

@@ -9,6 +9,8 @@ from textual.widgets import DataTable, Static
 
 from console.tui.views import TableView, choose_view
 
+IN_PLACE_CELLS = 64  # more changed cells than this: rebuilding the table is cheaper
+
 
 class TablePane(Vertical):
     """A caption line over a DataTable; `show(name, rows)` redraws it (live updates)."""
@@ -33,6 +35,8 @@ class TablePane(Vertical):
         yield DataTable(zebra_stripes=True, cursor_type="row")
 
     def show(self, name: str, rows: list[dict]) -> None:
+        if self.view is not None and name == self.table_name and rows == self.rows:
+            return  # the same table again (a run's final tables repeat its live ones)
         self.table_name, self.rows = name, rows
         if self.is_mounted:
             self._draw()  # else on_mount draws it
@@ -40,13 +44,16 @@ class TablePane(Vertical):
     def _draw(self) -> None:
         view = choose_view(self.table_name, self.rows)
         table = self.query_one(DataTable)
-        same_shape = (self.view is not None and self.view.columns == view.columns
-                      and len(self.view.rows) == len(view.rows))
-        if same_shape:
-            # update cells in place: the cursor and scroll position survive live updates
-            for r, line in enumerate(view.rows):
-                for c, cell in enumerate(line):
-                    table.update_cell_at((r, c), cell, update_width=True)
+        old = self.view
+        grows = old is not None and old.columns == view.columns and \
+            len(view.rows) >= len(old.rows)
+        changed = [(r, c, cell) for r, line in enumerate(view.rows[:len(old.rows)])
+                   for c, cell in enumerate(line) if cell != old.rows[r][c]] if grows else []
+        if grows and len(changed) <= IN_PLACE_CELLS:
+            # update in place and append: the cursor and scroll position survive live updates
+            for r, c, cell in changed:
+                table.update_cell_at((r, c), cell, update_width=True)
+            table.add_rows(view.rows[len(old.rows):])
         else:
             table.clear(columns=True)
             table.add_columns(*view.columns)
