@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from common.errors import UserError
 from recognizers.hand_track import HandTrack
 from recognizers.triplet_cnn import TripletCNN
 from scenarios.events import Events
@@ -42,7 +43,11 @@ def run_episodes(config, demos: Demos, model: TripletCNN, fold: Fold | None, res
     taught = (first + rest)[:config.episodes]
     never = next((c for c in rest if c not in taught), None)
     val = fold.val if fold is not None else np.arange(len(demos))
-    threshold = calibrate_threshold(model, demos.images[val], demos.labels[val])
+    try:
+        threshold = calibrate_threshold(model, demos.images[val], demos.labels[val],
+                                        demos.groups[val])
+    except UserError:  # too little validation data: fall back to any-pair calibration
+        threshold = calibrate_threshold(model, demos.images[val], demos.labels[val])
     result.metrics["open_set.threshold"] = threshold
     rows, pos_errors, rot_errors = [], [], []
     with SignLibrary(":memory:") as library:

@@ -62,13 +62,16 @@ def imitate(track: HandTrack, robot_name: str = "rasa") -> Retargeted:
 
 
 def calibrate_threshold(model: TripletCNN, images: np.ndarray, labels: np.ndarray,
-                        draws: int = 20, seed: int = 0) -> float:
+                        groups: np.ndarray | None = None, draws: int = 20,
+                        seed: int = 0) -> float:
     """Open-set threshold from validation data, by simulating one-shot libraries.
 
     Each draw teaches one random example per sign; every other example is then a *known*
     query (its distance: to its own sign's example) and an *unknown* one (its distance: to
-    the nearest example of another sign, as if its own were never taught). The threshold
-    is the cut between the two distributions that gets most of both right.
+    the nearest example of another sign, as if its own were never taught). With `groups`
+    (who performed each example), known queries count only when somebody else taught the
+    sign — the case the robot meets. The threshold is the cut between the two
+    distributions that gets most of both right.
     """
     dist = cosine_distances(model.transform(images))
     labels = np.asarray(labels)
@@ -83,8 +86,12 @@ def calibrate_threshold(model: TripletCNN, images: np.ndarray, labels: np.ndarra
         for i in range(len(labels)):
             if i in chosen:  # a sign with a single example has no known query
                 continue
-            known.append(dist[i, gallery[labels[i]]])
+            taught = gallery[labels[i]]
+            if groups is None or groups[i] != groups[taught]:
+                known.append(dist[i, taught])
             unknown.append(min(dist[i, g] for c, g in gallery.items() if c != labels[i]))
+    if not known:
+        raise UserError("threshold calibration found no sign shown by two people")
     known_a, unknown_a = np.array(known), np.array(unknown)
     cuts = np.unique(np.concatenate([known_a, unknown_a]))
     score = [(np.mean(known_a <= c) + np.mean(unknown_a > c)) / 2 for c in cuts]
@@ -151,4 +158,5 @@ def default_embedder(seed: int = 0, performers: int = 6) -> tuple[TripletCNN, fl
                                   stratify=demos.labels, random_state=seed)
     model = TripletCNN(width=8, learning_rate=0.05, max_epochs=40, seed=seed, negative_pool=8)
     model.fit(demos.images[train], demos.labels[train], demos.images[val], demos.labels[val])
-    return model, calibrate_threshold(model, demos.images[val], demos.labels[val])
+    return model, calibrate_threshold(model, demos.images[val], demos.labels[val],
+                                      demos.groups[val])

@@ -335,7 +335,7 @@ def read_bvh(path: str | Path) -> BvhMotion:
 # -- writing ---------------------------------------------------------------------------------
 
 def format_bvh(motion: BvhMotion) -> str:
-    """BVH text of `motion` (tabs, 6 decimals), readable back by `parse_bvh`."""
+    """BVH text of `motion` (4 decimals, like Axis Neuron), readable back by `parse_bvh`."""
     children: dict[int, list[int]] = {}
     for j, joint in enumerate(motion.joints):
         children.setdefault(joint.parent, []).append(j)
@@ -362,7 +362,7 @@ def format_bvh(motion: BvhMotion) -> str:
 
 
 def _fmt(values: np.ndarray) -> str:
-    return " ".join(f"{v:.6f}" for v in values)
+    return " ".join(f"{v:.4f}" for v in values)
 
 
 def write_bvh(motion: BvhMotion, path: str | Path) -> Path:

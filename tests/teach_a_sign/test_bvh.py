@@ -67,7 +67,7 @@ def test_round_trip_keeps_hierarchy_and_values(tmp_path) -> None:
     back = read_bvh(path)
     assert back.names == motion.names
     assert [j.channels for j in back.joints] == [j.channels for j in motion.joints]
-    np.testing.assert_allclose(back.values, motion.values, atol=1e-6)
+    np.testing.assert_allclose(back.values, motion.values, atol=1e-4)
     np.testing.assert_allclose(back.joints[1].end_site, [5, 0, 0])
     assert back.frame_time == pytest.approx(motion.frame_time, abs=1e-6)
 

@@ -40,7 +40,7 @@ def test_bvh_has_the_neuron_skeleton_and_reads_back(sessions, tmp_path) -> None:
     assert tuple(motion.names) == JOINT_NAMES
     assert "RightHandThumb1" in motion.names and "RightInHandIndex" in motion.names
     assert motion.frame_time == pytest.approx(1 / 60, abs=1e-6)
-    np.testing.assert_allclose(motion.values, sessions[0].motion.values, atol=1e-5)
+    np.testing.assert_allclose(motion.values, sessions[0].motion.values, atol=1e-4)
     assert (tmp_path / "labels.csv").read_text().count("\n") == 17
     assert len(list((tmp_path / "demos").glob("*.bvh"))) == 16
 
