@@ -68,7 +68,10 @@ class IslActConfig:
             raise UserError("per_gesture and performers must be at least 2 "
                             "(a performer is held out for testing)")
         for name in self.gestures:
-            gesture(name)
+            try:
+                gesture(name)
+            except UserError as exc:
+                raise UserError(f"field 'gestures': {exc}") from None
         if len(set(self.gestures)) < 2:
             raise UserError("gestures: at least two different gestures are needed")
         if self.width < self.cell_width or self.height < self.cell_height:
