@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
+from common.settings import data_dir
 from recognizers.state_image import state_image_rgb
 from recognizers.triplet_cnn import TripletCNN
 from scenarios.events import Events, Figure
@@ -99,8 +100,6 @@ def _model(c: TeachASignConfig) -> TripletCNN:
 
 def load_demos(c: TeachASignConfig) -> Demos:
     if c.dataset == "auslan":
-        from common.settings import data_dir
-
         demos = auslan_demos(str(data_dir(c.data_dir or None)), c.hand)
         if c.auslan_signs > 0:
             demos = demos.subset(np.isin(demos.labels, demos.classes[:c.auslan_signs]))

@@ -10,17 +10,24 @@ trajectories of the two engines are compared (parity).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from common.errors import UserError
+from engines.playback import Playback
 from recognizers.hand_track import HandTrack
 from recognizers.triplet_cnn import TripletCNN
+from robots.trajectory import Trajectory
 from scenarios.events import Events
 from scenarios.result import Result
 from scenarios.sign_library import SignLibrary
 from scenarios.teach_a_sign_data import Demos
 from scenarios.teach_a_sign_lfd import calibrate_threshold, perform, recognize, teach
 from scenarios.teach_a_sign_protocol import Fold
+
+if TYPE_CHECKING:  # the config module imports this one
+    from scenarios.teach_a_sign import TeachASignConfig
 
 
 def _track(demos: Demos, i: int) -> HandTrack:
@@ -34,8 +41,8 @@ def _teacher_and_learner(demos: Demos, name: str) -> tuple[int, int]:
     return int(idx[0]), int(others[0] if len(others) else idx[-1])
 
 
-def run_episodes(config, demos: Demos, model: TripletCNN, fold: Fold | None, result: Result,
-                 events: Events) -> None:
+def run_episodes(config: TeachASignConfig, demos: Demos, model: TripletCNN,
+                 fold: Fold | None, result: Result, events: Events) -> None:
     rng = np.random.default_rng(config.seed)
     classes = demos.classes
     first = [fold.name] if fold is not None and fold.name in classes else []
@@ -96,7 +103,8 @@ def run_episodes(config, demos: Demos, model: TripletCNN, fold: Fold | None, res
         rot_errors))) if rot_errors else 0.0
 
 
-def _parity(config, trajectory, playback, result: Result) -> None:
+def _parity(config: TeachASignConfig, trajectory: Trajectory, playback: Playback,
+            result: Result) -> None:
     other = "pybullet" if config.engine == "mujoco" else "mujoco"
     second = perform(trajectory, config.robot, other, config.frame_width,
                      config.frame_height)
