@@ -71,7 +71,10 @@ class HomeScreen(Screen):
         options.replace_option_prompt(entry.name, entry_prompt(entry))
 
     def _show_installed(self, text: str) -> None:
+        from console.tui.app import freeze_heap
+
         self.query_one("#installed", Static).update(Text(text, style="dim"))
+        freeze_heap()  # the scenario imports (torch, engines) are done
 
     def on_option_list_option_selected(self, event: OptionList.OptionSelected) -> None:
         self.app.open_configure(event.option.id)

@@ -20,6 +20,7 @@ from textual.screen import Screen
 from textual.widgets import Footer, Header, ProgressBar, RichLog, Static, TabPane
 
 from console.tui import images
+from console.tui.app import freeze_heap
 from console.tui.bridge import Pending, TuiEvents
 from console.tui.session import Outcome, execute_in_child
 from console.tui.widgets.frame_view import FrameView
@@ -76,6 +77,7 @@ class RunScreen(Screen):
         self.query_one(RichLog).write(Text(
             f"starting {self.scenario.name}; its run directory is written under "
             f"{short_path(self.app.runs_dir)}/ when it ends (c cancels)", style="dim"))
+        freeze_heap()
         self.app.running.add(self.events)
         self.app.run_worker(self._work, thread=True, group="run", exit_on_error=False,
                             name=f"run {self.scenario.name}")
