@@ -16,11 +16,18 @@ def save_figure(figure: Figure, path: str | Path) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=120)
-    for series in figure.series:
+    # past ten series the default colour cycle repeats: use 20 colours, then vary the
+    # marker (or line style), so every series stays tellable apart
+    colours = plt.get_cmap("tab10" if len(figure.series) <= 10 else "tab20").colors
+    markers, styles = "os^Dv<>p*h", ("-", "--", ":", "-.")
+    for i, series in enumerate(figure.series):
+        colour = colours[i % len(colours)]
         if figure.kind == "scatter":
-            ax.scatter(series.x, series.y, label=series.name, s=14)
+            ax.scatter(series.x, series.y, label=series.name, s=14, color=colour,
+                       marker=markers[(i // len(colours)) % len(markers)])
         else:
-            ax.plot(series.x, series.y, label=series.name)
+            ax.plot(series.x, series.y, label=series.name, color=colour,
+                    linestyle=styles[(i // len(colours)) % len(styles)])
     ax.set_title(figure.title)
     ax.set_xlabel(figure.x_label)
     ax.set_ylabel(figure.y_label)
