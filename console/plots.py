@@ -31,8 +31,12 @@ def save_figure(figure: Figure, path: str | Path) -> Path:
     ax.set_title(figure.title)
     ax.set_xlabel(figure.x_label)
     ax.set_ylabel(figure.y_label)
-    if len(figure.series) > 1:
-        ax.legend(fontsize=7, ncol=2 if len(figure.series) > 6 else 1)
+    if len(figure.series) > 6:  # many series: the legend goes beside the plot
+        fig.set_size_inches(8.4, 4.4)
+        ax.legend(fontsize=6, ncol=2 if len(figure.series) > 20 else 1,
+                  loc="center left", bbox_to_anchor=(1.01, 0.5))
+    elif len(figure.series) > 1:
+        ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path)
