@@ -168,11 +168,12 @@ def run(config: TeachASignConfig, events: Events) -> Result:
     model = protocol.models.get(f"loco:{first.name}") if first else None
     if model is not None:
         result.models["cnn"] = model.state_dict()
+    shown = [k for k in protocol.histories if k.startswith("loco:")][:4]  # legible plot
     result.figures["learning_curves"] = Figure.lines(
-        "triplet loss per epoch (leave-one-class-out)",
-        {f"{k} {s}": (list(range(1, len(h[f'{s}_loss']) + 1)), h[f"{s}_loss"])
-         for k, h in protocol.histories.items() if k.startswith("loco:")
-         for s in ("train", "val")}, "epoch", "loss")
+        "triplet loss per epoch (first leave-one-class-out folds)",
+        {f"{k[5:]} {s}": (list(range(1, len(protocol.histories[k][f"{s}_loss"]) + 1)),
+                          protocol.histories[k][f"{s}_loss"])
+         for k in shown for s in ("train", "val")}, "epoch", "loss")
     result.metrics.update({k: float(v) for k, v in demos.stats.items()})
     for k in range(min(4, len(demos))):
         result.frames[f"state_image_{k}_{demos.labels[k]}"] = state_image_rgb(demos.images[k])
