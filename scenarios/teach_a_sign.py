@@ -86,7 +86,10 @@ PRESETS = {
               "rounds": 300, "eval_repeats": 2, "width": 8, "learning_rate": 0.05,
               "anchor_repeats": 3,
               "max_epochs": 40, "dtw_step": 3, "episodes": 3},
-    "paper": {},
+    # the paper's budget, spelled out (equal to the defaults): hours on 2 CPU cores
+    "paper": {"performers": 12, "repeats": 3, "folds": 16, "rounds": 1000, "eval_repeats": 4,
+              "width": 32, "learning_rate": 0.001, "batch_size": 128, "max_epochs": 200,
+              "lr_patience": 4, "stop_patience": 10, "margin": 0.2},
 }
 
 
