@@ -15,15 +15,21 @@ from __future__ import annotations
 import json
 import sys
 import time
+from pathlib import Path
 
-import numpy as np
-import torch
+# `python benchmarks/teach_a_sign.py` puts benchmarks/ first on sys.path, where
+# benchmarks/engines.py would shadow the `engines` package the scenario imports
+sys.path[:] = [p for p in sys.path
+               if Path(p or ".").resolve() != Path(__file__).resolve().parent]
 
-from recognizers.embedding_net import StateImageNet, count_parameters, triplet_loss
-from recognizers.state_image import state_image
-from recognizers.triplet_cnn import TripletCNN
-from scenarios import Events, get
-from scenarios.sign_library import Example, SignLibrary
+import numpy as np  # noqa: E402
+import torch  # noqa: E402
+
+from recognizers.embedding_net import StateImageNet, count_parameters, triplet_loss  # noqa: E402
+from recognizers.state_image import state_image  # noqa: E402
+from recognizers.triplet_cnn import TripletCNN  # noqa: E402
+from scenarios import Events, get  # noqa: E402
+from scenarios.sign_library import Example, SignLibrary  # noqa: E402
 
 
 def _median_ms(fn, repeats: int) -> float:
