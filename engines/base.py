@@ -63,6 +63,9 @@ class EngineBase:
 
     name = "base"
     timestep = TIMESTEP
+    # an engine that clamps commands to the joint limits itself (MuJoCo's ctrlrange)
+    # skips the clamp here: it runs every step, and in C it costs nothing
+    clamps_natively = False
 
     def __init__(self) -> None:
         self.robot: Robot | None = None
@@ -88,22 +91,30 @@ class EngineBase:
             [robot.all_joint_names.index(n) for n in robot.joint_names])
 
     def _checked_targets(self, q: np.ndarray) -> np.ndarray:
-        """Commanded joints → every physical joint, clamped to the robot's limits.
+        """Commanded joints → every physical joint, clamped to the robot's limits
+        (unless the engine clamps natively).
 
-        Runs every physics step, so it is kept to a few numpy calls: clamping maps ±inf
-        onto the limits, and NaN (which survives clamping) shows up in the sum.
+        Runs every physics step, so it is kept to a few numpy calls: NaN shows up in the
+        sum; clamping maps ±inf onto the limits.
         """
         self._robot()
         q = np.asarray(q, dtype=float)
         if q.shape != (self._n,):
             raise ValueError(f"{self.name}: expected {self._n} joint targets for "
                              f"{self.robot.name}, got shape {q.shape}")
-        q = np.minimum(np.maximum(q, self._lo), self._hi)
         if math.isnan(q.sum()):
-            raise ValueError(f"{self.name}: joint targets contain NaN")
+            raise ValueError(f"{self.name}: joint targets contain NaN or infinities "
+                             "of both signs")
+        if self.clamps_natively:
+            return q if self._expansion is None else self._expansion @ q
+        q = np.minimum(np.maximum(q, self._lo), self._hi)
         if self._expansion is None:
             return q
         return np.minimum(np.maximum(self._expansion @ q, self._all_lo), self._all_hi)
+
+    def _clamped(self, full: np.ndarray) -> np.ndarray:
+        """Every physical joint's value within its limits (for states set directly)."""
+        return np.minimum(np.maximum(full, self._all_lo), self._all_hi)
 
     def __enter__(self):
         return self

@@ -20,6 +20,7 @@ from robots.description import Camera, Robot
 
 class MujocoEngine(EngineBase):
     name = "mujoco"
+    clamps_natively = True  # actuator ctrlrange = the joint's limits
 
     def __init__(self) -> None:
         super().__init__()
@@ -44,10 +45,11 @@ class MujocoEngine(EngineBase):
             actuator.target = name
             actuator.trntype = mujoco.mjtTrn.mjTRN_JOINT
             actuator.set_to_position(kp=robot.servo_for(name).kp)
-            actuator.ctrllimited = 0
+            joint = next(j for j in robot.joints if j.name == name)
+            actuator.ctrllimited = 1
+            actuator.ctrlrange = (joint.lower, joint.upper)
             actuator.forcelimited = 1
-            effort = next(j.effort for j in robot.joints if j.name == name)
-            actuator.forcerange = (-effort, effort)
+            actuator.forcerange = (-joint.effort, joint.effort)
         light = spec.worldbody.add_light()
         light.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
         light.castshadow = False
@@ -63,7 +65,7 @@ class MujocoEngine(EngineBase):
     def reset(self, q: np.ndarray | None = None) -> None:
         robot = self._robot()
         q = robot.pose("neutral") if q is None else q
-        full = self._checked_targets(q)
+        full = self._clamped(self._checked_targets(q))
         mujoco.mj_resetData(self.model, self.data)
         self.data.qpos[self._qadr] = full
         self.data.ctrl[:] = full
