@@ -10,6 +10,7 @@ the same rounds, and ends with a few teach → recognise → perform episodes on
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,6 +22,7 @@ from recognizers.triplet_cnn import TripletCNN
 from scenarios.events import Events, Figure
 from scenarios.result import Result
 from scenarios.spec import Scenario
+from scenarios.sweeps import EXECUTORS, make_executor
 from scenarios.teach_a_sign_data import Demos, auslan_demos, synthetic_demos
 from scenarios.teach_a_sign_episodes import run_episodes
 from scenarios.teach_a_sign_protocol import (
@@ -79,6 +81,10 @@ class TeachASignConfig:
     engine: str = field(default="mujoco", metadata={"choices": ("mujoco", "pybullet")})
     frame_width: int = 320
     frame_height: int = 240
+    # where the folds train (`hri run teach-a-sign --executor dask --address tcp://...`)
+    executor: str = field(default="serial", metadata={"choices": EXECUTORS})
+    address: str = ""               # Dask scheduler; empty: start a LocalCluster
+    workers: int = 0                # local pool / LocalCluster size; 0: one per core
 
 
 PRESETS = {
@@ -145,9 +151,8 @@ def run(config: TeachASignConfig, events: Events) -> Result:
     done = [0]
     curves: dict[str, tuple] = {}
 
-    def on_fold(_: int, name: str) -> None:
+    def on_fold(_: int, name: str) -> None:  # called when a trained fold is scored
         events.check_cancelled()
-        events.progress(done[0], total, f"training without {name}")
         done[0] += 1
 
     def on_epoch(name: str, epoch: int, _: int, history: dict) -> None:
@@ -159,14 +164,16 @@ def run(config: TeachASignConfig, events: Events) -> Result:
 
     result = Result("teach-a-sign", c)
     protocol = ProtocolResult()
-    for name, folds in plan.items():
-        part = run_folds(demos, folds, baselines, lambda: _model(c), nways, c.rounds,
-                         c.eval_repeats, c.seed, name, on_fold, on_epoch,
-                         events.check_cancelled)
-        protocol.rows += part.rows
-        protocol.histories.update({f"{name}:{k}": v for k, v in part.histories.items()})
-        protocol.models.update({f"{name}:{k}": v for k, v in part.models.items()})
-        _report(name, part, nways, result, events)
+    with make_executor(c.executor, c.address or None, c.workers or None) as executor:
+        for name, folds in plan.items():
+            part = run_folds(demos, folds, baselines, functools.partial(_model, c), nways,
+                             c.rounds, c.eval_repeats, c.seed, name, on_fold, on_epoch,
+                             executor=executor, events=events, progress_offset=done[0],
+                             progress_total=total)
+            protocol.rows += part.rows
+            protocol.histories.update({f"{name}:{k}": v for k, v in part.histories.items()})
+            protocol.models.update({f"{name}:{k}": v for k, v in part.models.items()})
+            _report(name, part, nways, result, events)
     first = plan["loco"][0] if plan["loco"] else None
     model = protocol.models.get(f"loco:{first.name}") if first else None
     if model is not None:

@@ -25,6 +25,8 @@ from sklearn.model_selection import train_test_split
 from recognizers.nearest_neighbour import DtwOneNN, RawOneNN, series_dataset
 from recognizers.nway import draw_rounds, nway_accuracy
 from recognizers.triplet_cnn import TripletCNN
+from scenarios.events import Events
+from scenarios.sweeps import Executor, SerialExecutor, job_events, map_jobs
 from scenarios.teach_a_sign_data import Demos
 
 NWAYS = (4, 8, 12, 16)
@@ -99,21 +101,36 @@ def spread_pick(items: list[str], count: int) -> list[str]:
     return [items[int(i)] for i in np.linspace(0, len(items) - 1, count).round()]
 
 
+def train_fold(make_model: Callable[[], TripletCNN], X: np.ndarray, y: np.ndarray,
+               X_val: np.ndarray, y_val: np.ndarray) -> TripletCNN:
+    """One fold's CNN training. Module level and seeded by the config alone, so any
+    executor's workers can run it and give the serial run's weights bit for bit."""
+    events = job_events()
+    return make_model().fit(X, y, X_val, y_val,
+                            progress=lambda e, t, _: events.progress(e, t, f"epoch {e}"),
+                            cancelled=events.check_cancelled)
+
+
 def run_folds(demos: Demos, folds: list[Fold], baselines: dict[str, np.ndarray],
               make_model: Callable[[], TripletCNN], nways: tuple[int, ...], rounds: int,
               repeats: int, seed: int, protocol: str, on_fold: Callable[[int, str], None],
               on_epoch: Callable[[str, int, int, dict], None] | None = None,
-              cancelled: Callable[[], None] | None = None) -> ProtocolResult:
-    """Train one CNN per fold and score test and train groups for every recognizer."""
+              executor: Executor | None = None, events: Events | None = None,
+              progress_offset: float = 0.0, progress_total: float | None = None
+              ) -> ProtocolResult:
+    """Train one CNN per fold (the folds as independent jobs on `executor`, serial by
+    default; `make_model` must be picklable) and score test and train groups for every
+    recognizer."""
     result = ProtocolResult()
-    for f, fold in enumerate(folds):
+    models = map_jobs(executor or SerialExecutor(), train_fold,
+                      [(make_model, demos.images[f.train], demos.labels[f.train],
+                        demos.images[f.val], demos.labels[f.val]) for f in folds],
+                      events, label=f"{protocol} fold", progress_offset=progress_offset,
+                      progress_total=progress_total)
+    for f, (fold, model) in enumerate(zip(folds, models, strict=True)):
         on_fold(f, fold.name)
-        model = make_model()
-        model.fit(demos.images[fold.train], demos.labels[fold.train],
-                  demos.images[fold.val], demos.labels[fold.val],
-                  progress=None if on_epoch is None else
-                  (lambda e, t, h, name=fold.name: on_epoch(name, e, t, h)),
-                  cancelled=cancelled)
+        if on_epoch is not None:
+            on_epoch(fold.name, len(model.history_["val_loss"]), 0, model.history_)
         result.histories[fold.name] = model.history_
         result.models[fold.name] = model
         used = np.unique(np.concatenate([fold.test, fold.val, fold.test_pool]))

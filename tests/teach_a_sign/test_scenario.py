@@ -24,7 +24,8 @@ def _run(preset: str | None, **overrides):
 @pytest.mark.slow
 def test_protocol_end_to_end_is_deterministic_and_complete() -> None:
     first, events = _run(None, **MICRO)
-    second, _ = _run(None, **MICRO)
+    # the folds as cells on a local process pool: the same numbers as the serial run
+    second, _ = _run(None, **MICRO, executor="local", workers=2)
     assert first.metrics == second.metrics
     for rec in RECOGNIZERS:
         for group in ("test", "train"):
