@@ -2,7 +2,9 @@
 
 Each module in `console/commands/` adds its own subcommands through `register(sub)` (and
 `hri data <kind>` generators through `register_data(sub)`), so a scenario brings its
-commands without editing this file. Exit codes: 0 ok, 1 the experiment failed, 2 user
+commands without editing this file. A handler may be a `"module:function"` string
+(`console/handlers/`), imported only when its command runs, so building the parser stays
+cheap. Exit codes: 0 ok, 1 the experiment failed, 2 user
 error (one line on stderr, no traceback), 130 interrupted.
 """
 
@@ -57,10 +59,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         if extra and not getattr(args, "accepts_extra", False):
             parser.error(f"unrecognized arguments: {' '.join(extra)}")
         args.extra = extra
-        if not getattr(args, "handler", None):
+        handler = getattr(args, "handler", None)
+        if not handler:
             parser.print_help()
             return EXIT_USER
-        return int(args.handler(args) or EXIT_OK)
+        if isinstance(handler, str):  # "module:function", imported only when it runs
+            module_name, attr = handler.split(":", 1)
+            handler = getattr(importlib.import_module(module_name), attr)
+        return int(handler(args) or EXIT_OK)
     except UserError as exc:
         print(f"hri: error: {exc}", file=sys.stderr)
         return EXIT_USER

@@ -9,16 +9,6 @@ armband rotation, …) so a recording can be explained.
 from __future__ import annotations
 
 import argparse
-import dataclasses
-import json
-from pathlib import Path
-
-import numpy as np
-
-from common.errors import UserError
-from performers.rps import make_subjects, record_session
-from sensors.leap import write_leap
-from sensors.myo import write_myo_csv
 
 
 def register_data(sub: argparse._SubParsersAction) -> None:
@@ -30,22 +20,4 @@ def register_data(sub: argparse._SubParsersAction) -> None:
                    help="finger-occlusion episodes per second (default 0)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--out", required=True, help="output folder")
-    p.set_defaults(handler=cmd_data_rps)
-
-
-def cmd_data_rps(args: argparse.Namespace) -> int:
-    if args.subjects < 1 or args.seconds <= 0:
-        raise UserError("--subjects must be at least 1 and --seconds positive")
-    out = Path(args.out)
-    rng = np.random.default_rng(args.seed)
-    people = make_subjects(args.subjects, rng, occlusion=args.occlusion)
-    for person in people:
-        folder = out / f"subject{person.id:02d}"
-        for rec in record_session(person, args.seconds, rng):
-            write_leap(folder / f"{rec.gesture}.leap.jsonl", rec.leap)
-            write_myo_csv(folder / f"{rec.gesture}.myo.csv", rec.myo)
-    (out / "subjects.json").write_text(json.dumps(
-        {"seed": args.seed, "seconds": args.seconds,
-         "subjects": [dataclasses.asdict(p) for p in people]}, indent=1))
-    print(f"wrote {len(people)} subjects × 3 gestures to {out}")
-    return 0
+    p.set_defaults(handler="console.handlers.rps:cmd_data_rps")

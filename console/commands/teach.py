@@ -9,33 +9,15 @@ small default embedder on synthetic performers first (about a minute, determinis
 from __future__ import annotations
 
 import argparse
-import json
-import sys
-from pathlib import Path
-
-import numpy as np
-import torch
-
-from common.errors import UserError
-from console.frames import save_png
-from performers.glove import generate_corpus, write_corpus
-from recognizers.triplet_cnn import TripletCNN
-from robots import get_robot
-from scenarios.sign_library import SignLibrary
-from scenarios.teach_a_sign_lfd import (
-    default_embedder,
-    demonstration_from_file,
-    perform,
-    recognize,
-    stored_trajectory,
-    teach,
-)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("teach", help="teach the robot a sign from one glove demonstration")
     p.add_argument("--name", required=True, help="the sign's name")
-    p.add_argument("--demo", required=True, help="BVH file of the demonstration")
+    p.add_argument("--demo", required=True,
+                   help="BVH file, or a live glove address (live:glove://HOST:PORT)")
+    p.add_argument("--seconds", type=float, default=5.0,
+                   help="how long to listen to a live glove (default 5)")
     p.add_argument("--library", default="signs.db", help="sign library (default signs.db)")
     p.add_argument("--model", help="embedder checkpoint (.safetensors) for a new library")
     p.add_argument("--threshold", type=float, help="open-set threshold for --model")
@@ -44,12 +26,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     mode.add_argument("--replace", action="store_true",
                       help="replace the sign's examples instead of adding one")
     mode.add_argument("--new", action="store_true", help="refuse a name already taught")
-    p.set_defaults(handler=cmd_teach)
+    p.set_defaults(handler="console.handlers.teach:cmd_teach")
 
     p = sub.add_parser("recognize", help="which taught sign is this demonstration?")
-    p.add_argument("--demo", required=True, help="BVH file of the demonstration")
+    p.add_argument("--demo", required=True,
+                   help="BVH file, or a live glove address (live:glove://HOST:PORT)")
+    p.add_argument("--seconds", type=float, default=5.0,
+                   help="how long to listen to a live glove (default 5)")
     p.add_argument("--library", default="signs.db")
-    p.set_defaults(handler=cmd_recognize)
+    p.set_defaults(handler="console.handlers.teach:cmd_recognize")
 
     p = sub.add_parser("perform", help="the robot performs a taught sign; frames to --out")
     p.add_argument("--sign", required=True)
@@ -60,7 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--fps", type=float, default=8.0, help="frames per second to save")
     p.add_argument("--width", type=int, default=320)
     p.add_argument("--height", type=int, default=240)
-    p.set_defaults(handler=cmd_perform)
+    p.set_defaults(handler="console.handlers.teach:cmd_perform")
 
 
 def register_data(sub: argparse._SubParsersAction) -> None:
@@ -73,105 +58,4 @@ def register_data(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--split", action="store_true",
                    help="also write every demonstration as its own BVH under demos/")
     p.add_argument("--out", required=True)
-    p.set_defaults(handler=cmd_data_glove)
-
-
-def _emit(args: argparse.Namespace, info: dict, text: str) -> None:
-    if args.json:
-        print(json.dumps(info))
-    else:
-        print(text)
-
-
-def _library_model(library: SignLibrary, args: argparse.Namespace) -> TripletCNN:
-    stored = library.model()
-    if stored is not None:
-        if getattr(args, "model", None):
-            raise UserError(f"{library.path} already has its embedder; --model is only for "
-                            "a new library")
-        return TripletCNN.from_bytes(stored, library.path)
-    if not hasattr(args, "model"):
-        raise UserError(f"{library.path}: no signs taught yet (hri teach first)")
-    if args.model:
-        if args.threshold is None:
-            raise UserError("--model needs --threshold (a run's open_set.threshold)")
-        model, threshold = TripletCNN.load(args.model), args.threshold
-    else:
-        print("hri: new library: training the default embedder (about a minute)",
-              file=sys.stderr)
-        model, threshold = default_embedder()
-    library.set_model(model.to_bytes(), threshold, model.embedding_dim)
-    return model
-
-
-def cmd_teach(args: argparse.Namespace) -> int:
-    torch.set_num_threads(1)
-    track = demonstration_from_file(args.demo)
-    mode = "replace" if args.replace else "new" if args.new else "add"
-    with SignLibrary(args.library) as library:
-        model = _library_model(library, args)
-        done = teach(library, model, args.name, track, str(args.demo), args.robot, mode)
-    err = done.imitation
-    info = {"sign": done.name, "examples": done.examples, "library": args.library,
-            "hand_position_error_m": float(np.mean(err.position_error_m)),
-            "hand_orientation_error_deg": float(np.mean(err.orientation_error_deg))}
-    _emit(args, info, f"taught {done.name!r} ({done.examples} example"
-          f"{'s' if done.examples > 1 else ''}) to {args.library}; imitation error "
-          f"{100 * info['hand_position_error_m']:.1f} cm, "
-          f"{info['hand_orientation_error_deg']:.1f}°")
-    return 0
-
-
-def cmd_recognize(args: argparse.Namespace) -> int:
-    torch.set_num_threads(1)
-    if not Path(args.library).is_file():
-        raise UserError(f"sign library {args.library!r} does not exist (hri teach first)")
-    track = demonstration_from_file(args.demo)
-    with SignLibrary(args.library) as library:
-        match = recognize(library, _library_model(library, args), track)
-    info = {"sign": match.sign, "nearest": match.nearest, "distance": match.distance,
-            "runner_up": match.runner_up, "runner_up_distance": match.runner_up_distance,
-            "threshold": match.threshold}
-    runner = (f"; runner-up {match.runner_up} ({match.runner_up_distance:.3f})"
-              if match.runner_up else "")
-    why = (f" (nearest {match.nearest} at {match.distance:.3f} > threshold "
-           f"{match.threshold:.3f})" if match.sign == "unknown" else
-           f" (distance {match.distance:.3f})")
-    _emit(args, info, f"{match.sign}{why}{runner}")
-    return 0
-
-
-def cmd_perform(args: argparse.Namespace) -> int:
-    if not Path(args.library).is_file():
-        raise UserError(f"sign library {args.library!r} does not exist (hri teach first)")
-    with SignLibrary(args.library) as library:
-        trajectory = stored_trajectory(library, args.sign)
-    playback = perform(trajectory, args.robot, args.engine, args.width, args.height, args.fps)
-    out = Path(args.out)
-    for k, frame in enumerate(playback.frames):
-        save_png(frame, out / "frames" / f"{args.sign}_{k:03d}.png")
-    lines = ["time," + ",".join(get_robot(args.robot).joint_names)]
-    lines += [f"{t:.4f}," + ",".join(f"{v:.5f}" for v in row)
-              for t, row in zip(playback.times, playback.positions, strict=True)]
-    (out / "joints.csv").write_text("\n".join(lines) + "\n")
-    info = {"sign": args.sign, "engine": args.engine, "frames": len(playback.frames),
-            "out": str(out), "max_tracking_error_rad": float(playback.tracking_error.max())}
-    _emit(args, info, f"{args.robot} performed {args.sign!r} on {args.engine}: "
-          f"{len(playback.frames)} frames in {out / 'frames'}")
-    return 0
-
-
-def cmd_data_glove(args: argparse.Namespace) -> int:
-    if args.performers < 1 or args.repeats < 1:
-        raise UserError("--performers and --repeats must be at least 1")
-    if not 0 <= args.bad_rate <= 1 or args.variability < 0:
-        raise UserError("--bad-rate must be in 0..1 and --variability ≥ 0")
-    sessions = generate_corpus(args.performers, args.repeats, args.seed,
-                               bad_rate=args.bad_rate, variability=args.variability)
-    files = write_corpus(sessions, args.out, split=args.split)
-    demos = sum(len(s.demos) for s in sessions)
-    bad = sum(bool(d.bad) for s in sessions for d in s.demos)
-    _emit(args, {"sessions": len(sessions), "demonstrations": demos, "bad": bad,
-                 "files": len(files), "out": args.out},
-          f"wrote {len(sessions)} sessions ({demos} demonstrations, {bad} bad) to {args.out}")
-    return 0
+    p.set_defaults(handler="console.handlers.teach:cmd_data_glove")

@@ -1,0 +1,130 @@
+"""`hri teach`, `hri recognize`, `hri perform` and `hri data glove` (teach-a-sign).
+
+The robot's memory is a sign library file (SQLite, `--library`, default `signs.db`). A new
+library takes its embedder from `--model` (a `cnn.safetensors` from a teach-a-sign run,
+with `--threshold` from that run's `open_set.threshold`) or, without one, trains the
+small default embedder on synthetic performers first (about a minute, deterministic).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from common.errors import UserError
+from console.frames import save_png
+from performers.glove import generate_corpus, write_corpus
+from recognizers.triplet_cnn import TripletCNN
+from robots import get_robot
+from scenarios.sign_library import SignLibrary
+from scenarios.teach_a_sign_lfd import (
+    demonstration_from_file,
+    library_embedder,
+    perform,
+    recognize,
+    stored_trajectory,
+    teach,
+)
+
+
+def _emit(args: argparse.Namespace, info: dict, text: str) -> None:
+    if args.json:
+        print(json.dumps(info))
+    else:
+        print(text)
+
+
+def _library_model(library: SignLibrary, args: argparse.Namespace) -> TripletCNN:
+    """The library's embedder, with the command line's rules for a new library."""
+    if library.model() is not None:
+        if getattr(args, "model", None):
+            raise UserError(f"{library.path} already has its embedder; --model is only for "
+                            "a new library")
+        return library_embedder(library)
+    if not hasattr(args, "model"):
+        raise UserError(f"{library.path}: no signs taught yet (hri teach first)")
+    if args.model:
+        if args.threshold is None:
+            raise UserError("--model needs --threshold (a run's open_set.threshold)")
+        return library_embedder(library, (TripletCNN.load(args.model), args.threshold))
+    print("hri: new library: training the default embedder (about a minute)",
+          file=sys.stderr)
+    return library_embedder(library)
+
+
+def cmd_teach(args: argparse.Namespace) -> int:
+    torch.set_num_threads(1)
+    track = demonstration_from_file(args.demo, args.seconds)
+    mode = "replace" if args.replace else "new" if args.new else "add"
+    with SignLibrary(args.library) as library:
+        model = _library_model(library, args)
+        done = teach(library, model, args.name, track, str(args.demo), args.robot, mode)
+    err = done.imitation
+    info = {"sign": done.name, "examples": done.examples, "library": args.library,
+            "hand_position_error_m": float(np.mean(err.position_error_m)),
+            "hand_orientation_error_deg": float(np.mean(err.orientation_error_deg))}
+    _emit(args, info, f"taught {done.name!r} ({done.examples} example"
+          f"{'s' if done.examples > 1 else ''}) to {args.library}; imitation error "
+          f"{100 * info['hand_position_error_m']:.1f} cm, "
+          f"{info['hand_orientation_error_deg']:.1f}°")
+    return 0
+
+
+def cmd_recognize(args: argparse.Namespace) -> int:
+    torch.set_num_threads(1)
+    if not Path(args.library).is_file():
+        raise UserError(f"sign library {args.library!r} does not exist (hri teach first)")
+    track = demonstration_from_file(args.demo, args.seconds)
+    with SignLibrary(args.library) as library:
+        match = recognize(library, _library_model(library, args), track)
+    info = {"sign": match.sign, "nearest": match.nearest, "distance": match.distance,
+            "runner_up": match.runner_up, "runner_up_distance": match.runner_up_distance,
+            "threshold": match.threshold}
+    runner = (f"; runner-up {match.runner_up} ({match.runner_up_distance:.3f})"
+              if match.runner_up else "")
+    why = (f" (nearest {match.nearest} at {match.distance:.3f} > threshold "
+           f"{match.threshold:.3f})" if match.sign == "unknown" else
+           f" (distance {match.distance:.3f})")
+    _emit(args, info, f"{match.sign}{why}{runner}")
+    return 0
+
+
+def cmd_perform(args: argparse.Namespace) -> int:
+    if not Path(args.library).is_file():
+        raise UserError(f"sign library {args.library!r} does not exist (hri teach first)")
+    with SignLibrary(args.library) as library:
+        trajectory = stored_trajectory(library, args.sign)
+    playback = perform(trajectory, args.robot, args.engine, args.width, args.height, args.fps)
+    out = Path(args.out)
+    for k, frame in enumerate(playback.frames):
+        save_png(frame, out / "frames" / f"{args.sign}_{k:03d}.png")
+    lines = ["time," + ",".join(get_robot(args.robot).joint_names)]
+    lines += [f"{t:.4f}," + ",".join(f"{v:.5f}" for v in row)
+              for t, row in zip(playback.times, playback.positions, strict=True)]
+    (out / "joints.csv").write_text("\n".join(lines) + "\n")
+    info = {"sign": args.sign, "engine": args.engine, "frames": len(playback.frames),
+            "out": str(out), "max_tracking_error_rad": float(playback.tracking_error.max())}
+    _emit(args, info, f"{args.robot} performed {args.sign!r} on {args.engine}: "
+          f"{len(playback.frames)} frames in {out / 'frames'}")
+    return 0
+
+
+def cmd_data_glove(args: argparse.Namespace) -> int:
+    if args.performers < 1 or args.repeats < 1:
+        raise UserError("--performers and --repeats must be at least 1")
+    if not 0 <= args.bad_rate <= 1 or args.variability < 0:
+        raise UserError("--bad-rate must be in 0..1 and --variability ≥ 0")
+    sessions = generate_corpus(args.performers, args.repeats, args.seed,
+                               bad_rate=args.bad_rate, variability=args.variability)
+    files = write_corpus(sessions, args.out, split=args.split)
+    demos = sum(len(s.demos) for s in sessions)
+    bad = sum(bool(d.bad) for s in sessions for d in s.demos)
+    _emit(args, {"sessions": len(sessions), "demonstrations": demos, "bad": bad,
+                 "files": len(files), "out": args.out},
+          f"wrote {len(sessions)} sessions ({demos} demonstrations, {bad} bad) to {args.out}")
+    return 0
