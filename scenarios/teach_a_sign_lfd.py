@@ -26,16 +26,17 @@ from robots import get_robot
 from robots.retarget import Retargeted, retarget
 from robots.trajectory import Trajectory
 from scenarios.sign_library import Example, Match, SignLibrary
-from sensors.bvh import read_bvh
+from sensors.sources import glove_motion
 
 #: where Auslan's tracker positions (metres, arbitrary origin) land in the signing space
 AUSLAN_SPACE = (np.array([0.55, 0.1, -0.15]), 1.0 / 0.6)
 
 
-def demonstration_from_file(path: str | Path) -> HandTrack:
-    """A BVH file as one demonstration: the longest good segment if the file holds a
-    session with rests, else the whole recording."""
-    track = track_from_bvh(read_bvh(path))
+def demonstration_from_file(path: str | Path, seconds: float = 5.0) -> HandTrack:
+    """A BVH file — or a live glove address (`live:glove://127.0.0.1:7001`, listened to
+    for `seconds`) — as one demonstration: the longest good segment if the recording
+    holds a session with rests, else the whole recording."""
+    track = track_from_bvh(glove_motion(str(path), seconds=seconds))
     segments = segment(track)
     good = [s for s, r in zip(segments, bad_reasons(track, segments), strict=True) if not r]
     if len(good) > 1 or (good and good[0][1] - good[0][0] < 0.8 * len(track)):
@@ -160,3 +161,15 @@ def default_embedder(seed: int = 0, performers: int = 6) -> tuple[TripletCNN, fl
     model.fit(demos.images[train], demos.labels[train], demos.images[val], demos.labels[val])
     return model, calibrate_threshold(model, demos.images[val], demos.labels[val],
                                       demos.groups[val])
+
+
+def library_embedder(library: SignLibrary,
+                     new: tuple[TripletCNN, float] | None = None) -> TripletCNN:
+    """The embedder stored in `library`; a library without one stores `new` (a model and
+    its open-set threshold), else the default embedder (about a minute to train)."""
+    stored = library.model()
+    if stored is not None:
+        return TripletCNN.from_bytes(stored, library.path)
+    model, threshold = new if new is not None else default_embedder()
+    library.set_model(model.to_bytes(), threshold, model.embedding_dim)
+    return model

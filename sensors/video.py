@@ -1,7 +1,7 @@
 """Video files and cameras as streams of RGB frames, and a writer for synthetic videos.
 
 The isl-act recogniser reads a signer's video exactly as it would read a webcam recording:
-`read_video` for a file (mp4/avi, any resolution), `camera_frames` for a live device.
+`read_video` for a file (mp4/avi, any resolution); live cameras are `sensors.live.camera`.
 Frames are `uint8[h, w, 3]` in RGB order (OpenCV's BGR stays inside this module).
 A file that cannot be opened, holds no frame, or ends before the frame count its header
 declares is a `UserError` naming the file, so a broken download never silently trains a
@@ -76,25 +76,6 @@ def video_fps(path: str | Path) -> float:
         return float(capture.get(cv2.CAP_PROP_FPS))
     finally:
         capture.release()
-
-
-def camera_frames(device: int = 0, max_frames: int | None = None) -> Iterator[np.ndarray]:
-    """Live RGB frames from a `cv2.VideoCapture` device index (a webcam), until it stops."""
-    capture = cv2.VideoCapture(device)
-    if not capture.isOpened():
-        raise UserError(f"camera device {device} cannot be opened")
-    count = 0
-    try:
-        while max_frames is None or count < max_frames:
-            ok, bgr = capture.read()
-            if not ok:
-                break
-            count += 1
-            yield cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
-    finally:
-        capture.release()
-    if count == 0:
-        raise UserError(f"camera device {device} delivered no frames")
 
 
 def write_video(path: str | Path, frames: Iterable[np.ndarray], fps: float) -> int:
