@@ -21,6 +21,7 @@ from scenarios.rps_rl import (
     parse_ratio,
     q_table_rows,
     reward_matrix,
+    td_update,
 )
 
 ALPHA = 0.1  # faster than training's 0.001, so a few rounds visibly move the table
@@ -55,9 +56,8 @@ class Game:
                          float(self._rng.random()))
         if self._last is not None:
             ps, pa = self._last
-            future = self.q[s].max() if self.method == "qlearning" else self.q[s, a]
-            self.q[ps, pa] = (1 - ALPHA) * self.q[ps, pa] + ALPHA * (
-                self.rewards[ps, pa] + GAMMA * future)
+            self.q[ps, pa] = td_update(self.q[ps, pa], self.rewards[ps, pa], self.q[s], a,
+                                       self.method, ALPHA, GAMMA)
         self._last = (s, a)
         played = Round(human, GESTURES[a], OUTCOMES[outcome(s, a)])
         self.rounds.append(played)

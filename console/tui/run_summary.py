@@ -86,8 +86,8 @@ def list_summaries(runs_dir: Path) -> tuple[list[RunSummary], list[str]]:
     if not runs_dir.is_dir():
         return runs, broken
     for path in sorted(runs_dir.iterdir(), reverse=True):
-        if path.name.startswith(".") or not path.is_dir():
-            continue
+        if path.name.startswith(".") or not path.is_dir() or (path / "sweep.json").is_file():
+            continue  # hidden, a file, or a sweep (the Runs screen lists those apart)
         try:
             runs.append(read_run(path))
         except UserError as exc:

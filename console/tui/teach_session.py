@@ -73,15 +73,9 @@ def demonstration(source: DemoSource):
 
 def library_model(library):
     """The library's embedder; a new library gets the default one (about a minute)."""
-    from recognizers.triplet_cnn import TripletCNN
-    from scenarios.teach_a_sign_lfd import default_embedder
+    from scenarios.teach_a_sign_lfd import library_embedder
 
-    stored = library.model()
-    if stored is not None:
-        return TripletCNN.from_bytes(stored, library.path)
-    model, threshold = default_embedder()
-    library.set_model(model.to_bytes(), threshold, model.embedding_dim)
-    return model
+    return library_embedder(library)
 
 
 def open_library(path: str):

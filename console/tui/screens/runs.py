@@ -1,6 +1,9 @@
-"""Runs: every run directory under runs/ — open one, or mark two and compare them."""
+"""Runs: every run directory under runs/ — open one, or mark two and compare them —
+and every sweep there (open one to see its cells)."""
 
 from __future__ import annotations
+
+from pathlib import Path
 
 from rich.text import Text
 from textual import work
@@ -12,6 +15,7 @@ from textual.widgets import DataTable, Footer, Header, Static
 from common.errors import UserError
 from console.tui.run_summary import RunSummary, list_summaries
 from console.tui.views.cells import fmt
+from scenarios.sweeps.sweep_dir import list_sweeps
 
 
 class RunsScreen(Screen):
@@ -29,6 +33,7 @@ class RunsScreen(Screen):
     def __init__(self) -> None:
         super().__init__()
         self.runs: list[RunSummary] = []
+        self.sweeps: list[dict] = []
         self.marked: list[int] = []
 
     def compose(self) -> ComposeResult:
@@ -38,6 +43,9 @@ class RunsScreen(Screen):
         table.add_columns("", "started (UTC)", "scenario", "status", "key metric")
         yield table
         yield Static("", id="runs-broken", classes="status")
+        sweeps = DataTable(id="sweeps", cursor_type="row", zebra_stripes=True)
+        sweeps.add_columns("sweep (UTC)", "scenario", "cells", "folder")
+        yield sweeps
         yield Footer()
 
     def on_mount(self) -> None:
@@ -51,16 +59,25 @@ class RunsScreen(Screen):
     def load(self) -> None:
         """Read every results.json off the UI thread (a long history is many files)."""
         runs, broken = list_summaries(self.app.runs_dir)
+        sweeps = list_sweeps(self.app.runs_dir)
         key_metrics = {}
         for run in runs:
             if run.scenario not in key_metrics:
                 entry = self.app.entries.get(run.scenario)
                 key_metrics[run.scenario] = entry.scenario.key_metric if entry and \
                     entry.scenario else ""
-        self.app.call_from_thread(self._show, runs, broken, key_metrics)
+        self.app.call_from_thread(self._show, runs, broken, key_metrics, sweeps)
 
-    def _show(self, runs: list[RunSummary], broken: list[str], keys: dict[str, str]) -> None:
-        self.runs, self.marked = runs, []
+    def _show(self, runs: list[RunSummary], broken: list[str], keys: dict[str, str],
+              sweeps: list[dict]) -> None:
+        self.runs, self.marked, self.sweeps = runs, [], sweeps
+        sweep_table = self.query_one("#sweeps", DataTable)
+        sweep_table.clear()
+        sweep_table.display = bool(sweeps)
+        for i, sweep in enumerate(sweeps):
+            counts = ", ".join(f"{n} {s}" for s, n in sweep["counts"].items())
+            sweep_table.add_row(str(sweep.get("created", "")), sweep.get("scenario", ""),
+                                counts, Path(sweep["path"]).name, key=str(i))
         table = self.query_one("#runs", DataTable)
         table.clear()
         for i, run in enumerate(runs):
@@ -87,7 +104,12 @@ class RunsScreen(Screen):
 
     def on_data_table_row_selected(self, event: DataTable.RowSelected) -> None:
         event.stop()
-        self.action_open()
+        if event.data_table.id == "sweeps":
+            from console.tui.screens.sweep import SweepScreen
+
+            self.app.push_screen(SweepScreen(self.sweeps[event.cursor_row]))
+        else:
+            self.action_open()
 
     def action_repeat(self) -> None:
         """Configure the cursor's scenario with that run's config, to change and re-run."""
