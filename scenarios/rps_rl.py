@@ -126,6 +126,14 @@ class Training:
     snapshots: list[np.ndarray]
 
 
+def td_update(q: float, reward: float, next_row, next_action: int, method: str,
+              alpha: float, gamma: float) -> float:
+    """One temporal-difference step: Q ← (1 − α)·Q + α·(r + γ·F), with F = max Q(s′, ·)
+    for Q-learning (Eq. 6) or Q(s′, a′) for Sarsa (Eq. 7)."""
+    future = max(next_row) if method == "qlearning" else next_row[next_action]
+    return (1 - alpha) * q + alpha * (reward + gamma * future)
+
+
 def train(method: str, ratio: tuple[float, float, float], gamma: float, epochs: int,
           rng: np.random.Generator, alpha: float = 0.001, q0: float = 1.0,
           selection: Selection | None = None, snapshot_every: int = 100,
@@ -144,8 +152,7 @@ def train(method: str, ratio: tuple[float, float, float], gamma: float, epochs: 
     for t in range(epochs):
         s2 = humans[t + 1]
         a2 = choose(Q[s2], *u[t + 1])
-        future = max(Q[s2]) if method == "qlearning" else Q[s2][a2]  # Eq. 6 / Eq. 7
-        Q[s][a] = (1 - alpha) * Q[s][a] + alpha * (R[s][a] + gamma * future)
+        Q[s][a] = td_update(Q[s][a], R[s][a], Q[s2], a2, method, alpha, gamma)
         s, a = s2, a2
         if (t + 1) % snapshot_every == 0 or t + 1 == epochs:
             epochs_seen.append(t + 1)

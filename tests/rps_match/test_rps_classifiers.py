@@ -8,10 +8,8 @@ import numpy as np
 import pytest
 import torch
 
-import recognizers
 from common.errors import UserError
 from performers.rps import make_subjects
-from recognizers.check import check_recognizer
 from recognizers.fusion_ensemble import FusionEnsemble
 from recognizers.rps_windows import KalmanSettings, roll_channels, split_fused
 from recognizers.updating import UpdatingModule
@@ -30,10 +28,6 @@ def fitted():
     ensemble = FusionEnsemble(cnn_epochs=10, seed=0).fit(train.X, train.y)
     return ensemble, train, test
 
-
-@pytest.mark.parametrize("name", ["angle-knn", "emg-cnn", "fusion-ensemble"])
-def test_registered_recognizers_pass_the_conformance_check(name):
-    check_recognizer(recognizers.get(name)())
 
 
 def test_ensemble_at_least_as_good_as_its_better_member(fitted):

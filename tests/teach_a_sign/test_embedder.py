@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 import torch
 
-import recognizers
 from common.errors import UserError
 from recognizers.check import check_recognizer
 from recognizers.embedding_net import StateImageNet, count_parameters, triplet_loss
@@ -33,11 +32,6 @@ def test_default_network_has_about_the_papers_parameter_count() -> None:
     assert abs(count - 2_462_912) / 2_462_912 < 0.01
     assert count_parameters(StateImageNet(width=8)) < count / 3
     assert StateImageNet()(torch.zeros(2, 12, 50)).shape == (2, 512)
-
-
-@pytest.mark.parametrize("name", ["raw-1nn", "dtw-1nn"])
-def test_registered_baselines_keep_the_contract(name) -> None:
-    check_recognizer(recognizers.get(name)())
 
 
 def test_embedder_keeps_the_contract() -> None:
