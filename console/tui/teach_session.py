@@ -53,6 +53,8 @@ def demonstration(source: DemoSource):
     from scenarios.teach_a_sign_lfd import demonstration_from_file
 
     if source.path:
+        if source.path.startswith("live:"):  # e.g. live:glove://127.0.0.1:7001, 5 s
+            return demonstration_from_file(source.path)
         path = Path(source.path).expanduser()
         if not path.is_file():
             raise UserError(f"demonstration file {str(path)!r} does not exist")

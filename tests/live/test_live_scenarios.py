@@ -96,3 +96,20 @@ def test_live_fed_rps_round_matches_the_file(tmp_path):
             sources.myo_recording(f"live:myo://127.0.0.1:{myo.port}",
                                   samples=len(emg.timestamps), seconds=20))
     assert np.array_equal(live_seen, file_seen) and live_robot == file_robot
+
+
+def test_tui_teach_takes_a_live_glove_address(tmp_path):
+    """The Teach screen's path field accepts `live:glove://…` and cuts the same
+    demonstration from the stream as from the file."""
+    from console.tui.teach_session import DemoSource, demonstration
+    from performers.glove import generate_corpus
+
+    session = generate_corpus(performers=1, repeats=1, seed=0)[0]
+    d = next(d for d in session.demos if not d.bad)
+    m = session.motion
+    path = write_bvh(BvhMotion(m.joints, m.frame_time, m.values[d.start:d.end]),
+                     tmp_path / "demo.bvh")
+    from_file = demonstration(DemoSource(path=str(path)))
+    with glove_server(read_bvh(path), rate=400) as server:
+        live = demonstration(DemoSource(path=f"live:glove://127.0.0.1:{server.port}"))
+    assert np.allclose(live.series, from_file.series, atol=1e-3)

@@ -62,7 +62,7 @@ class TeachScreen(Screen):
             yield Input("1", id="take", compact=True, tooltip="which take (any number)")
         with Horizontal(classes="teach-row"):
             yield Label("file", classes="teach-label")
-            yield Input("", id="path", compact=True, placeholder="path/to/demo.bvh",
+            yield Input("", id="path", compact=True, placeholder="path/to/demo.bvh or live:glove://127.0.0.1:7001",
                         disabled=True)
         with Horizontal(classes="teach-row"):
             yield Label("name", classes="teach-label")
