@@ -97,8 +97,18 @@ class RPSMatchConfig:
     robot_rounds: int = 6
     robot_ratio: str = "3:1:0"
     frame_size: int = 240
+    # one more round from the person's own sensors: a Leap JSON-lines file or
+    # live:leap://…, and a Myo CSV or live:myo://… (both or neither), read for
+    # `source_seconds` when live
+    leap_source: str = ""
+    myo_source: str = ""
+    source_seconds: float = 2.0
 
     def __post_init__(self) -> None:
+        if bool(self.leap_source) != bool(self.myo_source):
+            missing = "myo_source" if self.leap_source else "leap_source"
+            raise UserError(f"field {missing!r} is needed too: a sensor round reads the Leap "
+                            "and the Myo together")
         for ratio in (*self.rl_ratios, self.robot_ratio):
             parse_ratio(ratio)
         at_least = {"train_subjects": 1, "test_subjects": 1, "cnn_epochs": 1, "eta": 1,
@@ -344,7 +354,34 @@ def _run(config: RPSMatchConfig, events: Events) -> Result:
         robot_q = train("qlearning", parse_ratio(config.robot_ratio), config.rl_gamma,
                         max(config.rl_epochs), rng, config.rl_alpha, config.rl_q0).q
     _robot_rounds(config, events, rng, result, ensemble, test, robot_q, tick)
+    if config.leap_source:
+        _sensor_round(config, events, rng, result, ensemble, robot_q)
     return result
+
+
+def _sensor_round(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
+                  result: Result, ensemble: FusionEnsemble, q: np.ndarray) -> None:
+    """The person plays one round with their own Leap + Myo (files or live streams)."""
+    from scenarios.rps_robot import RobotHand
+    from scenarios.rps_sensor_round import recognise_from_sensors
+
+    events.log(f"sensor round: {config.leap_source} + {config.myo_source}")
+    seen, windows = recognise_from_sensors(
+        config.leap_source, config.myo_source, config.source_seconds,
+        KalmanSettings(config.kalman_q, config.kalman_r), ensemble)
+    choose = Selection(config.rl_selection, config.rl_epsilon, config.rl_temperature).chooser()
+    robot = choose(q[GESTURES.index(seen)].tolist(), float(rng.random()), float(rng.random()))
+    with RobotHand(config.engine, size=config.frame_size) as hand:
+        hand.command(GESTURES[robot])
+        rgb = hand.show(GESTURES[robot])
+    name = f"sensor-round-{seen}-vs-{GESTURES[robot]}"
+    result.frames[name] = rgb
+    events.frame(name, rgb)
+    result.tables["sensor_round"] = [{
+        "leap_source": config.leap_source, "myo_source": config.myo_source,
+        "windows": windows, "recognised": seen, "robot": GESTURES[robot],
+        "outcome": OUTCOMES[outcome(GESTURES.index(seen), robot)]}]
+    events.table("sensor_round", result.tables["sensor_round"])
 
 
 SCENARIO = Scenario(

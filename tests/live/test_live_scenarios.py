@@ -113,3 +113,45 @@ def test_tui_teach_takes_a_live_glove_address(tmp_path):
     with glove_server(read_bvh(path), rate=400) as server:
         live = demonstration(DemoSource(path=f"live:glove://127.0.0.1:{server.port}"))
     assert np.allclose(live.series, from_file.series, atol=1e-3)
+
+
+def test_rps_match_sensor_round_from_files_equals_live(tmp_path):
+    """`leap_source`/`myo_source` take files or live addresses: the same round either way."""
+    import scenarios
+    from performers.rps import make_subjects, perform
+    from scenarios import Recorder
+
+    rec = perform(make_subjects(1, np.random.default_rng(5))[0], "paper", 2.0,
+                  np.random.default_rng(6))
+    leap_path, myo_path = tmp_path / "me.leap.jsonl", tmp_path / "me.myo.csv"
+    write_leap(leap_path, rec.leap)
+    write_myo_csv(myo_path, rec.myo)
+    scenario = scenarios.get("rps-match")
+    small = {"train_subjects": 2, "test_subjects": 1, "seconds": 3.0, "cnn_epochs": 2,
+             "cnn_width": 4, "rl_epochs": (1000,), "rl_gammas": (0.1,), "league_rounds": 50,
+             "rl_eval_rounds": 20, "robot_rounds": 0, "frame_size": 32,
+             "source_seconds": 3.0}
+
+    def sensor_round(leap: str, myo: str) -> dict:
+        config = scenario.make_config(overrides={**small, "leap_source": leap,
+                                                 "myo_source": myo})
+        result = scenario.run(config, Recorder())
+        assert any(name.startswith("sensor-round-") for name in result.frames)
+        return result.tables["sensor_round"][0]
+
+    from_file = sensor_round(str(leap_path), str(myo_path))
+    messages, emg = leap_messages(leap_path), read_myo_csv(myo_path)
+    with leap_server(messages, rate=1000) as leap, myo_server(emg, rate=4000) as myo:
+        live = sensor_round(f"live:leap://127.0.0.1:{leap.port}",
+                            f"live:myo://127.0.0.1:{myo.port}")
+    assert from_file["windows"] > 0
+    assert {k: live[k] for k in ("windows", "recognised", "robot")} == \
+        {k: from_file[k] for k in ("windows", "recognised", "robot")}
+
+
+def test_rps_match_needs_both_sensor_sources():
+    import scenarios
+    from common.errors import UserError
+
+    with pytest.raises(UserError, match="myo_source"):
+        scenarios.get("rps-match").make_config(overrides={"leap_source": "a.jsonl"})
