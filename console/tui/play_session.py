@@ -9,6 +9,7 @@ the person in front of it. As in the paper, the robot answers the recognised ges
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cache
 
 import numpy as np
 
@@ -86,3 +87,31 @@ class PlayConfig:
     alpha: float = ALPHA
     gamma: float = GAMMA
     seed: int = 0
+
+
+LEAP_DEFAULT = "live:leap://127.0.0.1:6437/v6.json"
+MYO_DEFAULT = "live:myo://127.0.0.1:7100"
+
+
+@cache
+def _sensor_ensemble():
+    """The fused Leap + Myo recogniser a live round uses: trained once per process on
+    synthetic subjects (seconds, not minutes), as rps-match's quick preset trains it."""
+    from performers.rps import make_subjects
+    from recognizers.fusion_ensemble import FusionEnsemble
+    from recognizers.rps_windows import KalmanSettings
+    from scenarios.rps_recognition import subject_windows
+
+    rng = np.random.default_rng(0)
+    data = subject_windows(make_subjects(4, rng), 10.0, KalmanSettings(), rng)
+    return FusionEnsemble(cnn_epochs=6, seed=0).fit(data.X, data.y)
+
+
+def sensor_gesture(leap_source: str, myo_source: str, seconds: float = 2.0) -> str:
+    """The person's gesture read from a Leap and a Myo (files or `live:` addresses)."""
+    from recognizers.rps_windows import KalmanSettings
+    from scenarios.rps_sensor_round import recognise_from_sensors
+
+    gesture, _ = recognise_from_sensors(leap_source, myo_source, seconds, KalmanSettings(),
+                                        _sensor_ensemble())
+    return gesture

@@ -73,6 +73,7 @@ class PlayScreen(Screen):
         Binding("r", "play('rock')", "Rock"),
         Binding("p", "play('paper')", "Paper"),
         Binding("s", "play('scissors')", "Scissors"),
+        Binding("l", "live_round", "Leap+Myo round"),
         Binding("n", "new_game", "New game"),
         Binding("w", "save_frame", "Save PNG"),
         Binding("escape", "app.back", "Back"),
@@ -86,6 +87,7 @@ class PlayScreen(Screen):
         self.saved: dict[str, np.ndarray] = {}
         self.last_frame: np.ndarray | None = None  # kept here: on unmount the view is gone
         self.finished: list[Result] = []  # games written when a new one starts or on leave
+        self.last_leap = self.last_myo = ""  # the sources of the last live round
 
     def compose(self) -> ComposeResult:
         yield Header()
@@ -144,6 +146,39 @@ class PlayScreen(Screen):
         self._show_score()
         if self.hand is not None:
             self.hand.show(played.robot)
+
+    def action_live_round(self) -> None:
+        """Ask for the Leap and Myo sources (live addresses or recordings), then play the
+        gesture they show."""
+        from console.tui.play_session import LEAP_DEFAULT, MYO_DEFAULT
+        from console.tui.widgets.path_prompt import PathPrompt
+
+        def got_myo(leap: str, myo: str | None) -> None:
+            if myo:
+                self.notify("reading the Leap and the Myo for 2 s…", timeout=3)
+                self.run_worker(lambda: self._live_gesture(leap, myo), thread=True,
+                                group="live-round", exclusive=True, exit_on_error=False)
+
+        def got_leap(leap: str | None) -> None:
+            if leap:
+                self.app.push_screen(PathPrompt("Myo: live:myo://HOST:PORT or a .csv file",
+                                                self.last_myo or MYO_DEFAULT),
+                                     lambda myo: got_myo(leap, myo))
+
+        self.app.push_screen(PathPrompt("Leap: live:leap://HOST:PORT/v6.json or a .jsonl file",
+                                        self.last_leap or LEAP_DEFAULT), got_leap)
+
+    def _live_gesture(self, leap: str, myo: str) -> None:
+        from common.errors import UserError
+        from console.tui.play_session import sensor_gesture
+
+        self.last_leap, self.last_myo = leap, myo
+        try:
+            gesture = sensor_gesture(leap, myo)
+        except (UserError, OSError) as exc:
+            self.app.call_from_thread(self.notify, str(exc), severity="error", timeout=8)
+            return
+        self.app.call_from_thread(self.action_play, gesture)
 
     def _show_score(self) -> None:
         score = self.game.score()

@@ -52,3 +52,30 @@ async def test_q_on_play_stops_the_hand_thread_and_keeps_the_game(app, runs_dir)
     assert not app.running
     (run_dir,) = runs_dir.iterdir()
     assert json.loads((run_dir / "results.json").read_text())["tables"]["rounds"]
+
+
+async def test_l_plays_the_gesture_a_live_leap_and_myo_show(app, tmp_path):
+    """`l` asks for the Leap and Myo sources; the round is the gesture they show, read
+    through the same fused recogniser rps-match trains (here from replay servers)."""
+    from performers.rps import make_subjects, perform
+    from sensors.leap import write_leap
+    from sensors.myo import read_myo_csv, write_myo_csv
+    from sensors.replay.devices import leap_messages, leap_server, myo_server
+
+    rec = perform(make_subjects(1, np.random.default_rng(3))[0], "scissors", 3.0,
+                  np.random.default_rng(4))
+    write_leap(tmp_path / "h.jsonl", rec.leap)
+    write_myo_csv(tmp_path / "h.csv", rec.myo)
+    messages, emg = leap_messages(tmp_path / "h.jsonl"), read_myo_csv(tmp_path / "h.csv")
+    with leap_server(messages, rate=1000) as leap, myo_server(emg, rate=4000) as myo:
+        async with app.run_test(size=(100, 30)) as pilot:
+            screen = await open_play(app, pilot)
+            await pilot.press("l")
+            await pilot.pause()
+            app.screen.query_one("#path").value = f"live:leap://127.0.0.1:{leap.port}"
+            await pilot.press("enter")
+            await pilot.pause()
+            app.screen.query_one("#path").value = f"live:myo://127.0.0.1:{myo.port}"
+            await pilot.press("enter")
+            await wait_until(pilot, lambda: len(screen.game.rounds) == 1, timeout=120)
+            assert screen.game.rounds[0].human == "scissors"
