@@ -46,7 +46,7 @@ class ConsoleEvents(Events):
 
     def __init__(self, quiet: bool = False) -> None:
         super().__init__()
-        self.console = Console(stderr=True)
+        self.console = Console(stderr=True, log_path=False)
         self.quiet = quiet
         self._progress = Progress(TextColumn("{task.description}"), BarColumn(),
                                   TextColumn("{task.percentage:>3.0f}%"), TimeRemainingColumn(),
