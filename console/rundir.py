@@ -108,21 +108,3 @@ def _write_csv(path: Path, rows: list[dict]) -> None:
         writer.writeheader()
         writer.writerows(rows)
 
-
-def list_runs(runs_dir: str | Path) -> list[dict]:
-    """Finished run directories, newest first, each with its results.json summary."""
-    runs_dir = Path(runs_dir)
-    out = []
-    if not runs_dir.is_dir():
-        return out
-    for path in sorted(runs_dir.iterdir(), reverse=True):
-        results = path / RESULTS
-        if path.name.startswith(".") or not results.is_file():
-            continue
-        try:
-            summary = json.loads(results.read_text())
-        except json.JSONDecodeError:
-            continue
-        summary["path"] = str(path)
-        out.append(summary)
-    return out

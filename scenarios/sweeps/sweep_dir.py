@@ -173,7 +173,7 @@ def list_sweeps(parent: str | Path) -> list[dict[str, Any]]:
     """Sweep manifests in `parent` (and `parent` itself if it is one), newest first.
 
     Each has `path`, plus `counts` ({status: number of cells}) for a one-line overview;
-    unreadable manifests are skipped, as `list_runs` skips unreadable runs.
+    unreadable manifests are skipped (the Runs screen reports unreadable runs apart).
     """
     parent = Path(parent)
     if not parent.is_dir():
