@@ -13,10 +13,15 @@ import engines
 import robots
 import scenarios
 from common.errors import UserError, choices_message
+from scenarios.components import REGISTRIES, registry
+
+LISTED_KINDS = tuple(kind for kind in REGISTRIES if kind not in ("engine", "robot"))
+"""Component kinds `hri list` shows as names (engines and robots have tables of their own)."""
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("list", help="engines, robots (joints, poses, cameras) and scenarios")
+    p = sub.add_parser("list", help="engines, robots (joints, poses, cameras), scenarios and "
+                       "the components a config can name (recognizers, agents, ...)")
     p.set_defaults(handler=cmd_list)
 
     p = sub.add_parser("render", help="render a robot pose to PNG or to terminal text")
@@ -47,6 +52,7 @@ def cmd_list(args: argparse.Namespace) -> int:
         "engines": {n: {"ok": err is None, "error": err} for n, err in engine_status.items()},
         "robots": {},
         "scenarios": {},
+        "components": {kind: _components(kind) for kind in LISTED_KINDS},
     }
     for name in robots.names():
         robot = robots.get_robot(name)
@@ -67,7 +73,35 @@ def cmd_list(args: argparse.Namespace) -> int:
                       ", ".join(item["cameras"]), item["summary"])
     console.print(table)
     console.print(_status_table("scenario", info["scenarios"]))
+    console.print(_components_table(info["components"]))
     return 0
+
+
+def _components(kind: str) -> dict[str, dict]:
+    """Each registered name of `kind`: whether it imports, and its docstring's first
+    paragraph (shortened)."""
+    reg = registry(kind)
+    items = {}
+    for name, err in reg.status().items():
+        items[name] = {"ok": err is None, "error": err,
+                       "summary": "" if err else _summary(reg.load(name).__doc__)}
+    return items
+
+
+def _summary(doc: str | None, limit: int = 100) -> str:
+    paragraph = " ".join((doc or "").strip().split("\n\n")[0].split())
+    return paragraph if len(paragraph) <= limit else paragraph[:limit - 1].rstrip() + "…"
+
+
+def _components_table(components: dict[str, dict[str, dict]]) -> Table:
+    """What `--set FIELD=NAME` can pick: every registered recognizer, agent, responder, ..."""
+    table = Table(title="components (--set FIELD=NAME)")
+    for col in ("kind", "name", "what"):
+        table.add_column(col)
+    for kind, items in components.items():
+        for name, item in items.items():
+            table.add_row(kind, name, item["summary"] if item["ok"] else f"[red]{item['error']}")
+    return table
 
 
 def _status_table(kind: str, items: dict[str, dict]) -> Table:

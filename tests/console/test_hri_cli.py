@@ -74,6 +74,17 @@ def test_list_json_reports_engines_robots_and_scenarios(capsys):
     assert "robot-gallery" in info["scenarios"]
 
 
+def test_list_names_every_component_a_config_can_pick(capsys):
+    assert main(["--json", "list"]) == 0
+    components = json.loads(capsys.readouterr().out)["components"]
+    assert {"recognizer", "agent", "responder", "executor"} <= set(components)
+    assert "sarsa" in components["responder"] and "iocaine" in components["agent"]
+    knn = components["recognizer"]["angle-knn"]
+    assert knn["ok"] and knn["summary"].startswith("k nearest neighbours")
+    main(["list"])
+    assert "components (--set FIELD=NAME)" in capsys.readouterr().out
+
+
 def test_doctor_renders_on_both_engines(capsys):
     assert main(["--json", "doctor"]) == 0
     report = json.loads(capsys.readouterr().out)
