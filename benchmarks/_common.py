@@ -46,11 +46,29 @@ def ratio(figure: float, anchor: float, label: str, anchor_label: str) -> dict:
             "ratio": round(figure / anchor, 3) if anchor else None}
 
 
+def json_documents(text: str) -> list:
+    """Every JSON object a script printed, one-line or indented, in order; other lines
+    (a library's banner: pybullet prints its build time) are skipped."""
+    import json
+
+    decoder, documents, at = json.JSONDecoder(), [], 0
+    while (start := text.find("{", at)) >= 0:
+        if start and text[start - 1] != "\n":  # an object starts a line
+            at = start + 1
+            continue
+        try:
+            document, at = decoder.raw_decode(text, start)
+        except ValueError:
+            at = start + 1
+            continue
+        documents.append(document)
+    return documents
+
+
 def collect(paths: list[str]) -> dict:
     """Run each benchmark script (its own process, as `python path`) and gather every
-    JSON line it prints into one document, with the conditions of the whole run; a
+    JSON object it prints into one document, with the conditions of the whole run; a
     script that fails is recorded with its exit code and last error line."""
-    import json
     import subprocess
     import sys
 
@@ -59,12 +77,7 @@ def collect(paths: list[str]) -> dict:
         name = os.path.splitext(os.path.basename(path))[0]
         print(f"== {path}", file=sys.stderr, flush=True)
         done = subprocess.run([sys.executable, path], capture_output=True, text=True)
-        figures = []
-        for line in done.stdout.splitlines():
-            try:
-                figures.append(json.loads(line))
-            except ValueError:
-                continue  # a library's banner (pybullet prints its build time)
+        figures = json_documents(done.stdout)
         out[name] = figures[0] if len(figures) == 1 else figures
         if done.returncode:
             error = (done.stderr.strip().splitlines() or ["(no output)"])[-1]

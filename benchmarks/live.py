@@ -16,8 +16,10 @@ their ring buffers every 10 ms, as a scenario's loop would. Reported, per stream
   (`growth_mb_per_10min`); the clients must stay flat however long they run;
 * `baseline_raw_tcp_ms`: a fourth stream running alongside, bare numbered lines at
   200 Hz over plain loopback TCP read by a plain socket loop (no client, no parsing):
-  what the machine itself costs at the same moment (this is a shared 2-core machine, so
-  its scheduling stalls show up in both).
+  what the machine itself costs at the same moment (on a shared machine its scheduling
+  stalls show up in both);
+* `conditions`: the load average at the start and end, the cores this process may use
+  and the CPU seconds of both processes (`benchmarks/_common.py`).
 
 Targets (issue 7): no frame lost on loopback, p99 under 5 ms, memory flat (< 5 MB / 10 min).
 Run: `.venv/bin/python benchmarks/live.py [--seconds N]` (default 60, at most 600).
@@ -35,7 +37,14 @@ import threading
 import time
 from pathlib import Path
 
-import numpy as np
+# benchmarks/engines.py is named like the `engines` package: keep this folder off the
+# path (the repository root goes first instead, for `benchmarks._common`)
+sys.path = [str(Path(__file__).resolve().parent.parent)] + [
+    p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
+
+import numpy as np  # noqa: E402
+
+from benchmarks._common import Conditions  # noqa: E402
 
 RATES = {"glove": 120.0, "leap": 110.0, "myo": 200.0}
 RAW_RATE = 200.0
@@ -261,7 +270,8 @@ def main() -> None:
     args = parser.parse_args()
     if not 0 < args.seconds <= 600:
         parser.error("--seconds must be in (0, 600]")
-    print(json.dumps(soak(args.seconds)))
+    conditions = Conditions()
+    print(json.dumps(soak(args.seconds) | {"conditions": conditions.report()}))
 
 
 if __name__ == "__main__":

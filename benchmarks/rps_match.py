@@ -10,7 +10,8 @@
 
 Every model is built from rps-match's default config (its `vision`, `emg`, `fusion` and
 `responder` specs), as a run builds them. The fair-play agents' figures are
-`benchmarks/rps_agents.py`.
+`benchmarks/rps_agents.py`. The conditions (load average, cores, CPU seconds) are
+measured and printed beside the figures (`benchmarks/_common.py`).
 
 Run: `MUJOCO_GL=egl .venv/bin/python benchmarks/rps_match.py [--seconds 60]`.
 """
@@ -23,9 +24,11 @@ import os
 import sys
 import time
 
-# benchmarks/engines.py would shadow the `engines` package when run from this folder
-sys.path = [p for p in sys.path
-            if os.path.abspath(p or ".") != os.path.dirname(os.path.abspath(__file__))]
+# benchmarks/engines.py would shadow the `engines` package when run from this folder:
+# keep it off the path (the repository root goes first instead, for `benchmarks._common`)
+sys.path = [os.path.dirname(os.path.dirname(os.path.abspath(__file__)))] + [
+    p for p in sys.path if os.path.abspath(p or ".") != os.path.dirname(
+        os.path.abspath(__file__))]
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # as `make bench` runs it
 
@@ -35,6 +38,7 @@ import torch  # noqa: E402
 torch.set_num_threads(1)
 
 import scenarios  # noqa: E402
+from benchmarks._common import Conditions  # noqa: E402
 from performers.rps import make_subjects, perform  # noqa: E402
 from recognizers.rps_windows import fused_windows  # noqa: E402
 from scenarios.rps_match.config import (  # noqa: E402
@@ -62,6 +66,7 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=60.0)
     parser.add_argument("--engine", default="mujoco")
     args = parser.parse_args()
+    conditions = Conditions()
     config = scenarios.get("rps-match").make_config(overrides={"seconds": args.seconds,
                                                                "engine": args.engine})
     rng = np.random.default_rng(config.seed)
@@ -103,6 +108,7 @@ def main() -> None:
         "myo_sample_period_ms": 5.0,
         "torch_threads": torch.get_num_threads(),
         "engine": config.engine,
+        "conditions": conditions.report(),
     }, indent=1))
 
 

@@ -7,7 +7,8 @@
   triplets `fit` mines from 380 images of 15 classes (a paper-preset fold's size): the
   stacked float32 step training used before (384 images forwarded per batch) is the
   anchor, beside `fit`'s own epoch in float32 and in bfloat16 (distinct images embedded
-  once per batch)
+  once per batch), each with the network in PyTorch's default memory layout and in
+  `channels_last` (`*_channels_last`)
 - the 16-fold × 4-repeat leave-one-class-out protocol at the paper preset, beside the
   600 s target: one fold is timed and multiplied by 16 (`--full` runs all 16 folds, on
   the local pool when more than one core is available)
@@ -18,6 +19,7 @@ Never asserted in tests. `python benchmarks/teach_a_sign.py [--full | --no-proto
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import json
 import os
@@ -66,25 +68,35 @@ def _stacked_epoch(model: TripletCNN, tx: torch.Tensor, triplets: np.ndarray,
 
 
 def training(rng: np.random.Generator, repeats: int = 5) -> dict:
-    """Triplets/s of the old stacked float32 step and of `fit`'s epoch in both precisions,
-    on the same mined triplets and the same network, timed in alternation (best of
-    `repeats` each), so a neighbour's burst slows all three alike."""
+    """Triplets/s of the old stacked float32 step and of `fit`'s epoch in both precisions
+    and both memory layouts of the network (PyTorch's default and `channels_last`, a copy
+    with its own optimizer), on the same mined triplets, timed in alternation (best of
+    `repeats` each), so a neighbour's burst slows all of them alike."""
     X = rng.normal(size=(380, 12, 50)).astype(np.float32)
     y = np.arange(380) % 15
     model = TripletCNN(max_epochs=1, negative_pool=8, precision="float32").fit(X, y, X, y)
     tx = model._tensor(X)
     triplets = model._mine(tx, y, _class_members(y), rng, 1)
-    optimizer = torch.optim.SGD(model.model_.parameters(), lr=1e-6)
-    model.model_.train()
+    layouts = {}
+    for name, layout in (("", torch.contiguous_format), ("_channels_last",
+                                                         torch.channels_last)):
+        twin = copy.deepcopy(model)
+        twin.model_.to(memory_format=layout)
+        twin.model_.train()
+        layouts[name] = (twin, torch.optim.SGD(twin.model_.parameters(), lr=1e-6))
 
-    def fit_epoch(precision: str):
+    def fit_epoch(layout: str, precision: str):
+        twin, optimizer = layouts[layout]
+
         def run() -> None:
-            model.precision_ = precision
-            model._train_epoch(tx, triplets, optimizer, None)
+            twin.precision_ = precision
+            twin._train_epoch(tx, triplets, optimizer, None)
         return run
 
-    variants = {"stacked": lambda: _stacked_epoch(model, tx, triplets, optimizer),
-                "float32": fit_epoch("float32"), "bfloat16": fit_epoch("bfloat16")}
+    default, optimizer = layouts[""]
+    variants = {"stacked": lambda: _stacked_epoch(default, tx, triplets, optimizer)} | {
+        f"{precision}{layout}": fit_epoch(layout, precision)
+        for layout in layouts for precision in ("float32", "bfloat16")}
     best = dict.fromkeys(variants, float("inf"))
     for _ in range(repeats):
         for name, epoch in variants.items():
@@ -92,9 +104,9 @@ def training(rng: np.random.Generator, repeats: int = 5) -> dict:
     rate = {name: len(triplets) / seconds for name, seconds in best.items()}
     return {"training_parameters": count_parameters(model.model_),
             "training_bf16_supported": bf16_supported(),
-            **{f"training_triplets_per_s_{p}": ratio(rate[p], rate["stacked"], "fit_epoch",
-                                                     "stacked_float32_step")
-               for p in ("float32", "bfloat16")}}
+            **{f"training_triplets_per_s_{name}": ratio(
+                rate[name], rate["stacked"], "fit_epoch", "stacked_float32_step")
+               for name in variants if name != "stacked"}}
 
 
 def protocol(full: bool) -> dict:

@@ -119,8 +119,9 @@ def run_scenario(scenario: Scenario, config: Any, events: Events,
 
 def record(result: Result, runs_dir: str | Path, started: datetime | None = None,
            execution: Execution | None = None) -> Recorded:
-    """Write `result`'s run directory under `runs_dir` (with how it was executed); a
-    directory that cannot be written is reported in `error`, not raised."""
+    """Write `result`'s run directory under `runs_dir` (with how it was executed: the
+    `Execution` the run was given, resolved); a directory that cannot be written is
+    reported in `error`, not raised."""
     try:
         return Recorded(result, write_run(result, runs_dir, started, execution))
     except Exception as exc:  # a full disk, a read-only folder: said, not a traceback
@@ -131,9 +132,14 @@ def record(result: Result, runs_dir: str | Path, started: datetime | None = None
 def run_and_record(scenario: Scenario, config: Any, events: Events, runs_dir: str | Path,
                    execution: Execution | None = None) -> Recorded:
     """Run `scenario` and always write its run directory; never raises. Ctrl-C ends the
-    run as `cancelled` (message `INTERRUPTED`) with what it had reached."""
+    run as `cancelled` (message `INTERRUPTED`) with what it had reached.
+
+    `execution` is resolved first (`auto` → `local` with its pool size, or `serial`), so
+    the scenario runs on, and results.json records, the one executor chosen.
+    """
     kept = KeptEvents(events)
     started = datetime.now(UTC)
+    execution = (execution or Execution()).resolved()
     try:
         result = run_scenario(scenario, config, kept, execution)
     except KeyboardInterrupt:

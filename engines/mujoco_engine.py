@@ -7,6 +7,7 @@ collisions between non-adjacent links of a hand triple the tracking error.
 
 from __future__ import annotations
 
+import math
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -27,6 +28,7 @@ class MujocoEngine(EngineBase):
         self.model: mujoco.MjModel | None = None
         self.data: mujoco.MjData | None = None
         self._renderers: dict[tuple[int, int], mujoco.Renderer] = {}
+        self._shape: tuple[int] | None = None  # no fast path until a robot is loaded
 
     def load(self, robot: Robot) -> None:
         self.close()
@@ -60,6 +62,8 @@ class MujocoEngine(EngineBase):
         self._prepare(robot)
         self._qadr = np.array([self.model.joint(n).qposadr[0] for n in robot.all_joint_names])
         self._commanded_qadr = self._qadr[self._commanded]
+        self._read = _as_slice(self._commanded_qadr)
+        self._shape = (self._n,)
         # views into MjData, made once: `data.ctrl` builds a new array object per access
         # (a microsecond, a tenth of a physics step)
         self._ctrl, self._qpos = self.data.ctrl, self.data.qpos
@@ -75,7 +79,22 @@ class MujocoEngine(EngineBase):
         mujoco.mj_forward(self.model, self.data)
 
     def set_targets(self, q: np.ndarray) -> None:
-        """Checked (shape, NaN) once here; `step` then runs the C loop untouched."""
+        """Checked (shape, NaN) once here; `step` then runs the C loop untouched.
+
+        A controller may command every physics step, so the usual case — the right
+        length, every target finite — costs three numpy calls and writes straight into
+        MuJoCo's `ctrl` (its ctrlrange clamps in C). NaN or ±inf anywhere (or values
+        whose squares overflow) make the targets' dot product with themselves NaN or
+        inf; those targets, a wrong shape or no robot take the full check, which raises
+        or clamps.
+        """
+        q = np.asarray(q, dtype=float)
+        if q.shape == self._shape and q.dot(q) < math.inf:
+            if self._expansion is None:
+                self._ctrl[:] = q
+            else:  # coupled joints: the full check's own product, straight into ctrl
+                np.dot(self._expansion, q, self._ctrl)
+            return
         self._ctrl[:] = self._checked_targets(q)
 
     def step(self, n: int = 1) -> None:
@@ -85,7 +104,11 @@ class MujocoEngine(EngineBase):
             mujoco.mj_step(self.model, self.data, nstep=int(n))
 
     def joint_positions(self) -> np.ndarray:
-        return self._qpos[self._commanded_qadr]
+        """A new array each call (callers keep them); a strided copy when the commanded
+        joints sit evenly spaced in `qpos`, else `take` (both cheaper than indexing)."""
+        if self._read is not None:
+            return self._qpos[self._read].copy()
+        return self._qpos.take(self._commanded_qadr)
 
     def render(self, camera: Camera, width: int, height: int,
                scene: Scene | None = None) -> np.ndarray:
@@ -128,3 +151,14 @@ class MujocoEngine(EngineBase):
         self._renderers.clear()
         self.model = self.data = None
         self.robot = None
+        self._shape = None
+
+
+def _as_slice(index: np.ndarray) -> slice | None:
+    """`index` as an equivalent slice when it steps evenly upward, else None."""
+    if len(index) == 0:
+        return None
+    stride = int(index[1] - index[0]) if len(index) > 1 else 1
+    if stride < 1 or not np.array_equal(index, index[0] + stride * np.arange(len(index))):
+        return None
+    return slice(int(index[0]), int(index[-1]) + 1, stride)

@@ -11,7 +11,7 @@ config: it must not change the metrics.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 from common.errors import UserError
 from common.registry import Registry
@@ -30,20 +30,41 @@ class Execution:
     """How a run is executed: recorded beside its config (`execution` in results.json).
 
     `executor` names a registered executor; `address` is a Dask scheduler (empty: start a
-    LocalCluster); `workers` sizes the pool or LocalCluster (0: one per core).
+    LocalCluster); `workers` sizes the pool or LocalCluster (0: one per core; unused by
+    serial). `requested` is set only by `resolved()`: what was asked for when it chose
+    another executor (`auto`).
     """
 
     executor: str = "serial"
     address: str = ""
     workers: int = 0
+    requested: str = ""
 
     def __post_init__(self) -> None:
-        REGISTRY.target(self.executor)  # unknown names: one line with the choices
+        for name in filter(None, (self.executor, self.requested)):
+            REGISTRY.target(name)  # unknown names: one line with the choices
         if self.address and self.executor != "dask":
             raise UserError(f"--address is for the dask executor (executor is "
                             f"{self.executor!r})")
         if self.workers < 0:
             raise UserError(f"--workers must be 0 (one per core) or more, got {self.workers}")
+
+    def resolved(self) -> Execution:
+        """The executor a run will actually use and its worker count, decided once (at
+        the run's start), so results.json says what ran, not what was asked: `auto`
+        becomes `local` with its pool size or `serial`, by the cores free now (see
+        `executors.auto`); a pool or LocalCluster of 0 workers gets the core count. A
+        resolved execution resolves to itself, and makes the same executor every time."""
+        if self.executor == "auto":
+            from executors.auto import pool_size
+
+            pool = pool_size(self.workers or None)
+            return Execution("local", workers=pool, requested="auto") if pool > 1 else (
+                Execution("serial", requested="auto"))
+        if self.workers == 0 and (self.executor == "local" or (
+                self.executor == "dask" and not self.address)):
+            return replace(self, workers=cores())
+        return self
 
     def make(self, max_attempts: int = 3) -> Executor:
         """A new executor of this kind; use it as a context manager."""
@@ -51,7 +72,8 @@ class Execution:
                              max_attempts)
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        """The fields, `requested` only when `resolved()` set it."""
+        return {k: v for k, v in asdict(self).items() if k != "requested" or v}
 
 
 def make_executor(name: str, address: str | None = None, workers: int | None = None,

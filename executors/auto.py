@@ -21,13 +21,19 @@ def free_cores() -> int:
     return max(0, math.floor(cores() - os.getloadavg()[0] + 0.5))
 
 
+def pool_size(workers: int | None = None) -> int:
+    """How many workers `auto` gives a pool now: min(`workers` or every core, free
+    cores); 1 or less means serial. `Execution.resolved` records the same choice."""
+    return min(workers or cores(), free_cores())
+
+
 def make_auto(workers: int | None = None, max_attempts: int = 3) -> Executor:
-    """A `LocalExecutor` of min(`workers` or every core, free cores) workers when that is
-    more than one, else a `SerialExecutor`."""
+    """A `LocalExecutor` of `pool_size(workers)` workers when that is more than one, else
+    a `SerialExecutor`."""
     from executors.local import LocalExecutor
     from executors.serial import SerialExecutor
 
-    pool = min(workers or cores(), free_cores())
+    pool = pool_size(workers)
     if pool > 1:
         return LocalExecutor(pool, max_attempts)
     return SerialExecutor()

@@ -61,7 +61,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if seeds is not None and seeds not in axes:
         axes.append(seeds)
     cells = expand(scenario, base, axes)
-    execution = execution_from(args)
+    execution = execution_from(args).resolved()  # the manifest says what the cells ran on
     with open_sweep(args.out, scenario.name, base, axes, cells, execution.to_dict(),
                     scenario.key_metric) as sweep:
         todo = [c for c in cells if not sweep.finished(c.id)]

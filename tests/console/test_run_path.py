@@ -40,6 +40,30 @@ def test_a_finished_run_is_ok_timed_and_records_its_execution(tmp_path):
     assert not (recorded.run_dir / TRACEBACK).exists() and not recorded.crashed
 
 
+@pytest.mark.parametrize(("load", "expected"), [
+    (0.0, {"executor": "local", "address": "", "workers": 2, "requested": "auto"}),
+    (1.5, {"executor": "serial", "address": "", "workers": 0, "requested": "auto"})])
+def test_auto_is_recorded_as_the_executor_it_chose_and_the_scenario_ran_on_that(
+        tmp_path, monkeypatch, load, expected):
+    import executors.auto
+
+    monkeypatch.setattr(executors.auto, "cores", lambda: 2)
+    monkeypatch.setattr(executors.auto.os, "getloadavg", lambda: (load, load, load))
+    data = results(run_and_record(PROBE, config(), Recorder(), tmp_path,
+                                  Execution("auto")).run_dir)
+    assert data["execution"] == expected
+    assert data["tables"]["execution"] == [expected]  # one choice, made before the run
+
+
+def test_a_pool_of_one_per_core_is_recorded_with_its_size(tmp_path, monkeypatch):
+    import executors
+
+    monkeypatch.setattr(executors, "cores", lambda: 3)
+    data = results(run_and_record(PROBE, config(), Recorder(), tmp_path,
+                                  Execution("local")).run_dir)
+    assert data["execution"] == {"executor": "local", "address": "", "workers": 3}
+
+
 def test_a_bug_is_a_failed_run_with_its_traceback_and_partial_tables(tmp_path):
     events = Recorder()
     recorded = run_and_record(PROBE, config(outcome="crash"), events, tmp_path)

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 import sweep_jobs
 
-from executors import Job, JobFailed, make_executor, map_jobs
+from common.errors import UserError
+from executors import Execution, Job, JobFailed, make_executor, map_jobs
 from scenarios.events import Cancelled, Recorder
 
 distributed = pytest.importorskip("distributed")
@@ -132,3 +133,31 @@ def test_auto_picks_the_pool_only_when_more_than_one_core_is_free(monkeypatch, l
     with make_executor("auto", workers=workers) as executor:
         assert (executor.name, executor.workers) == (kind, size)
         assert map_jobs(executor, sweep_jobs.square, [(3,), (4,)]) == [9, 16]
+
+
+@pytest.mark.parametrize(("load", "workers", "kind", "size"), [
+    (0.0, 0, "local", 2), (0.0, 1, "serial", 0), (1.2, 0, "serial", 0)])
+def test_resolved_auto_names_the_executor_auto_makes(monkeypatch, load, workers, kind,
+                                                       size):
+    import executors.auto
+
+    monkeypatch.setattr(executors.auto, "cores", lambda: 2)
+    monkeypatch.setattr(executors.auto.os, "getloadavg", lambda: (load, load, load))
+    resolved = Execution("auto", workers=workers).resolved()
+    assert (resolved.executor, resolved.workers, resolved.requested) == (kind, size, "auto")
+    assert resolved.resolved() == resolved  # resolving again changes nothing
+    with resolved.make() as made, make_executor("auto", workers=workers or None) as auto:
+        assert (made.name, made.workers) == (auto.name, auto.workers)
+
+
+def test_resolved_fills_in_pool_sizes_and_keeps_explicit_executions(monkeypatch):
+    import executors
+
+    monkeypatch.setattr(executors, "cores", lambda: 4)
+    assert Execution("local").resolved() == Execution("local", workers=4)
+    assert Execution("dask").resolved() == Execution("dask", workers=4)
+    for kept in (Execution(), Execution("local", workers=2),
+                 Execution("dask", address="tcp://10.0.0.5:8786")):
+        assert kept.resolved() == kept and "requested" not in kept.to_dict()
+    with pytest.raises(UserError, match="slurm"):
+        Execution("local", requested="slurm")
