@@ -23,12 +23,15 @@ from common.settings import cache_dir
 from scenarios.components import Component
 from scenarios.config import build_config
 from scenarios.teach_a_sign.config import PRESETS, TeachASignConfig
-from scenarios.teach_a_sign.lfd import calibrate_threshold
 from scenarios.teach_a_sign.library import SignLibrary
+from scenarios.teach_a_sign.protocol import train_fold
+from scenarios.teach_a_sign.unseen import SIGNERS, open_set_threshold, vocabulary_split
 
 DEFAULT_PRESET = "quick"
 #: part of the cache key: bump when what the default embedder trains on changes
-CACHE_VERSION = 1
+#: (2: the vocabulary signed by `unseen.SIGNERS` people; the open-set threshold by
+#: `unseen.open_set_threshold`'s recall rule)
+CACHE_VERSION = 2
 
 
 def preset_embedder(preset: str = DEFAULT_PRESET) -> Component:
@@ -37,25 +40,27 @@ def preset_embedder(preset: str = DEFAULT_PRESET) -> Component:
 
 
 def train_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
-                   vocabulary: int | None = None) -> tuple[Any, float]:
+                   vocabulary: int | None = None, signers: int = SIGNERS
+                   ) -> tuple[Any, float]:
     """An embedder trained on the broad pseudo-sign vocabulary (the quick preset's
-    `vocabulary` unless told; none of the 16 paper signs), its open-set threshold
-    calibrated on pseudo-signs it did not train on (deterministic for the seed)."""
-    from scenarios.teach_a_sign.protocol import train_fold
-    from scenarios.teach_a_sign.unseen import vocabulary_split
-
+    `vocabulary` unless told; none of the 16 paper signs; signed by `signers` people, the
+    quick preset's `performers` first), its open-set threshold
+    calibrated on pseudo-signs it did not train on (deterministic for the seed). The
+    threshold does not depend on how many signs a library will hold
+    (`unseen.open_set_threshold`): this one is for every library `hri teach` starts."""
     spec = spec or preset_embedder()
     count = vocabulary or build_config(TeachASignConfig, PRESETS[DEFAULT_PRESET]).vocabulary
-    v = vocabulary_split(count, performers, 1, seed, 0.2)
+    v = vocabulary_split(count, performers, 1, seed, 0.2, signers=signers)
     d = v.demos
     model = train_fold(spec.build(seed=seed), d.images[v.train], d.labels[v.train],
                        d.images[v.val], d.labels[v.val])
-    return model, calibrate_threshold(model, d.images[v.val], d.labels[v.val],
-                                      d.groups[v.val])
+    return model, open_set_threshold(model, d.images[v.val], d.labels[v.val],
+                                     d.groups[v.val])
 
 
 def cached_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
-                    vocabulary: int | None = None) -> tuple[Any, float]:
+                    vocabulary: int | None = None, signers: int = SIGNERS
+                    ) -> tuple[Any, float]:
     """`train_embedder`'s result, trained once per spec and seed and kept under the user
     cache folder (`<cache>/teach-a-sign/embedder-<key>.safetensors` and its threshold
     beside it in JSON: loaded without pickle). An embedder without a checkpoint format
@@ -63,15 +68,15 @@ def cached_embedder(spec: Component | None = None, seed: int = 0, performers: in
     spec = spec or preset_embedder()
     cls = recognizers.get(spec.name)
     if not hasattr(cls, "load"):
-        return train_embedder(spec, seed, performers, vocabulary)
+        return train_embedder(spec, seed, performers, vocabulary, signers)
     recipe = {"version": CACHE_VERSION, "spec": spec.record(), "seed": seed,
-              "performers": performers, "vocabulary": vocabulary}
+              "performers": performers, "signers": signers, "vocabulary": vocabulary}
     key = hashlib.sha256(json.dumps(recipe, sort_keys=True).encode()).hexdigest()[:16]
     folder = cache_dir() / "teach-a-sign"
     weights, meta = folder / f"embedder-{key}.safetensors", folder / f"embedder-{key}.json"
     if weights.exists() and meta.exists():
         return cls.load(weights), float(json.loads(meta.read_text())["threshold"])
-    model, threshold = train_embedder(spec, seed, performers, vocabulary)
+    model, threshold = train_embedder(spec, seed, performers, vocabulary, signers)
     folder.mkdir(parents=True, exist_ok=True)
     for path, data in ((weights, model.to_bytes()), (meta, json.dumps(
             recipe | {"threshold": threshold}, indent=1).encode())):

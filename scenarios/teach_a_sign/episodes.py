@@ -1,12 +1,15 @@
-"""A few teach → recognise → perform episodes at the end of a teach-a-sign run.
+"""Teach → recognise → perform episodes at the end of a teach-a-sign run.
 
 With the strict-unseen network when it ran (no paper sign in its training), else the first
-leave-one-class-out network (so at least one taught sign is one it never saw): one person
-teaches `episodes` signs once each into a fresh library, every other person's
-demonstrations of them are recognised, every sign never taught, shown by everybody, must
-come out `unknown`, and the robot performs every taught sign (frames, hand position and
-orientation error). The first sign is also played on another registered engine, and the joint
-trajectories of the two engines are compared (parity).
+leave-one-class-out network (so at least one taught sign is one it never saw). Every
+person in turn is the teacher: they teach `episodes` signs once each into a fresh library,
+every other person's demonstration of those signs is recognised, and every sign not
+taught, shown by everybody, must come out `unknown`. One teacher with three signs gives
+15 taught queries — one miss moves the rate by 7 points and the figure says more about
+which three signs were drawn than about the embedder — so each teacher draws their own
+signs and the rates pool every library. The first teacher's signs are the robot's: it
+performs each (frames, hand position and orientation error); the first is also played on
+another registered engine and the two engines' joint trajectories compared (parity).
 """
 
 from __future__ import annotations
@@ -14,7 +17,6 @@ from __future__ import annotations
 import numpy as np
 
 import engines
-from common.errors import UserError
 from engines.playback import Playback
 from recognizers.hand_track import HandTrack
 from robots.trajectory import Trajectory
@@ -22,97 +24,110 @@ from scenarios.events import Events
 from scenarios.result import Result
 from scenarios.teach_a_sign.config import TeachASignConfig
 from scenarios.teach_a_sign.data import Demos
-from scenarios.teach_a_sign.lfd import (
-    Embedder,
-    calibrate_threshold,
-    perform,
-    recognize,
-    teach,
-)
-from scenarios.teach_a_sign.library import SignLibrary
+from scenarios.teach_a_sign.lfd import Embedder, perform, teach
+from scenarios.teach_a_sign.library import Example, SignLibrary
 from scenarios.teach_a_sign.protocol import Fold
+from scenarios.teach_a_sign.unseen import open_set_threshold
 
 
 def _track(demos: Demos, i: int) -> HandTrack:
     return HandTrack(demos.series[i], demos.fps, "right", demos.arm_length)
 
 
-def _teacher(demos: Demos, name: str) -> int:
-    return int(np.flatnonzero(demos.labels == name)[0])
+def _first_by(demos: Demos, name: str, who: str) -> int | None:
+    """`who`'s first demonstration of `name` (None: all their takes were bad)."""
+    idx = np.flatnonzero((demos.labels == name) & (demos.groups == who))
+    return int(idx[0]) if len(idx) else None
 
 
-def _shown_by_others(demos: Demos, name: str, teacher: int | None) -> list[int]:
-    """One demonstration of `name` by every person but the teacher (else other takes)."""
-    idx = np.flatnonzero(demos.labels == name)
-    by = demos.groups[teacher] if teacher is not None else None
-    firsts = {}
-    for i in idx:
-        if demos.groups[i] != by and i != teacher:
+def _shown_by(demos: Demos, name: str, skip: str | None) -> list[int]:
+    """One demonstration of `name` by every person but `skip` (the teacher)."""
+    firsts: dict[str, int] = {}
+    for i in np.flatnonzero(demos.labels == name):
+        if demos.groups[i] != skip:
             firsts.setdefault(str(demos.groups[i]), int(i))
-    return list(firsts.values()) or [int(i) for i in idx if i != teacher][:1]
+    return list(firsts.values())
 
 
-def _threshold(model: Embedder, calibration: Demos, taught: int) -> float:
-    """Calibrated on libraries of the episodes' size (`taught` signs)."""
-    try:
-        return calibrate_threshold(model, calibration.images, calibration.labels,
-                                   calibration.groups, taught=taught)
-    except UserError:  # too little validation data: fall back to any-pair calibration
-        return calibrate_threshold(model, calibration.images, calibration.labels,
-                                   taught=taught)
+def _lessons(demos: Demos, count: int, first: list[str], seed: int
+             ) -> list[tuple[str, dict[str, int], list[str]]]:
+    """Per teacher (each person in turn): the signs they teach (sign → their
+    demonstration) and the signs left untaught; the first teacher starts with `first`."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for k, who in enumerate(sorted(set(demos.groups.tolist()))):
+        lead = first if k == 0 else []
+        order = lead + [str(c) for c in rng.permutation(demos.classes) if c not in lead]
+        taught: dict[str, int] = {}
+        for name in order:
+            i = _first_by(demos, name, who)
+            if i is not None and len(taught) < count:
+                taught[name] = i
+        out.append((who, taught, [c for c in order if c not in taught]))
+    return out
 
 
-def _query(library: SignLibrary, model: Embedder, demos: Demos, i: int, taught: str,
-           by: str) -> dict:
-    match = recognize(library, model, _track(demos, i))
-    return {"taught": taught, "by": by, "shown_by": str(demos.groups[i]),
-            "recognised": match.sign, "distance": round(match.distance, 4),
-            "runner_up": match.runner_up or ""}
+def _queries(library: SignLibrary, embeddings: np.ndarray, demos: Demos, who: str,
+             taught: dict[str, int], never: list[str]) -> list[dict]:
+    """Rows: each taught sign shown by everybody else, each untaught one by everybody."""
+    asked = [(name, i) for name in taught for i in _shown_by(demos, name, who)]
+    asked += [(f"(never taught: {name})", i) for name in never
+              for i in _shown_by(demos, name, None)]
+    rows = []
+    for name, i in asked:
+        match = library.recognize(embeddings[i])
+        rows.append({"taught": name, "by": who if not name.startswith("(") else "",
+                     "teacher": who, "shown_by": str(demos.groups[i]),
+                     "recognised": match.sign, "distance": round(match.distance, 4),
+                     "runner_up": match.runner_up or ""})
+    return rows
 
 
 def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
                  fold: Fold | None, result: Result, events: Events,
                  calibration: Demos | None = None) -> None:
-    """Teach `episodes` signs once each (one person), show each by every other person,
-    and show every untaught sign by everybody: `episodes.recognised` is the share of the
-    taught signs' queries recognised, `episodes.unknown_rejected` the share of the
-    untaught signs' queries that come out `unknown`. The open-set threshold comes from
-    `calibration` (signs the network did not train on), else the fold's validation data."""
-    rng = np.random.default_rng(config.seed)
-    classes = demos.classes
-    first = [fold.name] if fold is not None and fold.name in classes else []
-    rest = [str(c) for c in rng.permutation(classes) if c not in first]
-    taught = (first + rest)[:config.episodes]
-    never = [c for c in rest if c not in taught]
+    """Every person teaches `episodes` signs once each into a fresh library (see the
+    module docstring): `episodes.recognised` is the share of the taught signs' queries
+    recognised, `episodes.unknown_rejected` the share of the untaught signs' queries that
+    come out `unknown`, over every teacher's library. The robot performs the first
+    teacher's signs. The open-set threshold comes from `calibration` (signs the network
+    did not train on), else the fold's validation data."""
+    first = [fold.name] if fold is not None and fold.name in demos.classes else []
+    lessons = _lessons(demos, config.episodes, first, config.seed)
     if calibration is None:
         calibration = demos.subset(np.isin(np.arange(len(demos)), fold.val)
                                    ) if fold is not None else demos
-    threshold = _threshold(model, calibration, len(taught))
+    threshold = open_set_threshold(model, calibration.images, calibration.labels,
+                                   calibration.groups)
     result.metrics["open_set.threshold"] = threshold
+    embeddings = np.asarray(model.transform(demos.images))
     rows, imitation, pos_errors, rot_errors = [], [], [], []
-    with SignLibrary(":memory:") as library:
-        library.set_model(None, threshold, int(getattr(model, "embedding_dim", 0)))
-        teachers = {}
-        for k, name in enumerate(taught):
-            events.check_cancelled()
-            teachers[name] = teacher = _teacher(demos, name)
-            done = teach(library, model, name, _track(demos, teacher), f"demo {teacher}",
-                         config.robot)
-            pos_errors.append(done.imitation.position_error_m)
-            rot_errors.append(done.imitation.orientation_error_deg)
-            imitation.append({"sign": name, "by": str(demos.groups[teacher]),
-                              "hand_position_error_m": round(float(np.mean(
-                                  pos_errors[-1])), 4),
-                              "hand_orientation_error_deg": round(float(np.mean(
-                                  rot_errors[-1])), 2)})
-            _perform(config, name, done.imitation.trajectory, result, events, k == 0)
-        for name, teacher in teachers.items():
-            by = str(demos.groups[teacher])
-            rows += [_query(library, model, demos, i, name, by)
-                     for i in _shown_by_others(demos, name, teacher)]
-        for name in never:
-            rows += [_query(library, model, demos, i, f"(never taught: {name})", "")
-                     for i in _shown_by_others(demos, name, None)]
+    for k, (who, taught, never) in enumerate(lessons):
+        events.check_cancelled()
+        with SignLibrary(":memory:") as library:
+            library.set_model(None, threshold, int(embeddings.shape[1]))
+            for j, (name, i) in enumerate(taught.items()):
+                if k == 0:  # the robot's teacher: the full teach path, then it performs
+                    done = teach(library, model, name, _track(demos, i), f"demo {i}",
+                                 config.robot)
+                    pos_errors.append(done.imitation.position_error_m)
+                    rot_errors.append(done.imitation.orientation_error_deg)
+                    imitation.append({"sign": name, "by": who, "hand_position_error_m":
+                                      round(float(np.mean(pos_errors[-1])), 4),
+                                      "hand_orientation_error_deg":
+                                      round(float(np.mean(rot_errors[-1])), 2)})
+                    _perform(config, name, done.imitation.trajectory, result, events,
+                             j == 0)
+                else:  # the other teachers' libraries are for recognition only
+                    library.teach(name, Example(name, embeddings[i], demos.images[i], (),
+                                                np.zeros(0), np.zeros((0, 0)),
+                                                f"demo {i}"))
+            rows += _queries(library, embeddings, demos, who, taught, never)
+    _record(rows, imitation, pos_errors, rot_errors, result, events)
+
+
+def _record(rows: list[dict], imitation: list[dict], pos_errors: list, rot_errors: list,
+            result: Result, events: Events) -> None:
     result.tables["episodes"] = rows
     result.tables["imitation"] = imitation  # per taught sign, as the robot performed it
     events.table("episodes", rows)

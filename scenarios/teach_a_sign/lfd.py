@@ -19,7 +19,6 @@ from common.errors import UserError
 from engines import make_engine
 from engines.playback import Playback, play
 from recognizers.hand_track import HandTrack, track_from_bvh
-from recognizers.metrics import cosine_distances
 from recognizers.segmentation import bad_reasons, segment
 from recognizers.state_image import state_image
 from robots import get_robot
@@ -68,49 +67,6 @@ def imitation_inputs(track: HandTrack) -> tuple[np.ndarray, Rotation, np.ndarray
 def imitate(track: HandTrack, robot_name: str = "rasa") -> Retargeted:
     location, rotation, flexion = imitation_inputs(track)
     return retarget(get_robot(robot_name), location, rotation, flexion, track.fps)
-
-
-def calibrate_threshold(model: Embedder, images: np.ndarray, labels: np.ndarray,
-                        groups: np.ndarray | None = None, draws: int = 20,
-                        seed: int = 0, taught: int = 0) -> float:
-    """Open-set threshold from validation data, by simulating one-shot libraries.
-
-    Each draw teaches one random example per sign; every other example is then a *known*
-    query (its distance: to its own sign's example) and an *unknown* one (its distance: to
-    the nearest example of another sign, as if its own were never taught). With `groups`
-    (who performed each example), known queries count only when somebody else taught the
-    sign — the case the robot meets. With `taught` > 0 each draw teaches only that many
-    random signs (a library of that size): the others' examples are the unknown queries,
-    at their distance to the nearest taught example. The threshold is the cut between
-    the two distributions that gets most of both right.
-    """
-    dist = cosine_distances(model.transform(images))
-    labels = np.asarray(labels)
-    classes = sorted(set(labels.tolist()))
-    if len(classes) < 2 or max(np.sum(labels == c) for c in classes) < 2:
-        raise UserError("threshold calibration needs ≥ 2 signs, one with ≥ 2 examples")
-    rng = np.random.default_rng(seed)
-    known, unknown = [], []
-    for _ in range(draws):
-        signs = (classes if not 0 < taught < len(classes) else
-                 [str(c) for c in rng.choice(classes, taught, replace=False)])
-        gallery = {c: rng.choice(np.flatnonzero(labels == c)) for c in signs}
-        chosen = set(gallery.values())
-        for i in range(len(labels)):
-            if i in chosen:  # a sign with a single example has no known query
-                continue
-            example = gallery.get(labels[i])
-            if example is not None and (groups is None or groups[i] != groups[example]):
-                known.append(dist[i, example])
-            others = [dist[i, g] for c, g in gallery.items() if c != labels[i]]
-            if others:  # a one-sign library and its own sign's query: nothing else to be
-                unknown.append(min(others))
-    if not known:
-        raise UserError("threshold calibration found no sign shown by two people")
-    known_a, unknown_a = np.array(known), np.array(unknown)
-    cuts = np.unique(np.concatenate([known_a, unknown_a]))
-    score = [(np.mean(known_a <= c) + np.mean(unknown_a > c)) / 2 for c in cuts]
-    return float(cuts[int(np.argmax(score))])
 
 
 @dataclass(frozen=True)

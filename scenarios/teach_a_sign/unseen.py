@@ -9,6 +9,8 @@ pseudo-signs it does not train on, and every n-way round is drawn from the paper
 none of them in training. Two groups, scored for the embedder and every baseline on the
 same rounds: `test` (any demonstration against any) and `performer` (the anchor by one
 person, positive and negatives by the others: a sign taught by one, shown by another).
+
+The open-set threshold is calibrated on the held-out pseudo-signs too (`open_set_threshold`).
 """
 
 from __future__ import annotations
@@ -18,12 +20,21 @@ from typing import Any
 
 import numpy as np
 
+from common.errors import UserError
 from executors import Executor, map_jobs
+from recognizers.metrics import cosine_distances
 from scenarios.events import Events
 from scenarios.teach_a_sign.data import Demos, pseudo_demos
 from scenarios.teach_a_sign.protocol import ProtocolResult, score_rounds, train_fold
 
 PROTOCOL = "strict_unseen"
+#: share of the queries of a taught sign, shown by somebody other than its teacher, that
+#: the open-set threshold lets through (on signs the embedder never trained on)
+RECALL = 0.9
+#: people who sign the pseudo-vocabulary, at least: the run's performers (the same
+#: generator and seed make them the first ones) and then more. An embedder learns what
+#: stays the same across people from many people; the run's handful is too few
+SIGNERS = 12
 
 
 @dataclass
@@ -36,17 +47,42 @@ class Vocabulary:
 
 
 def vocabulary_split(count: int, performers: int, repeats: int, seed: int,
-                     fraction: float, bad_rate: float = 0.12, variability: float = 1.0
-                     ) -> Vocabulary:
-    """`count` pseudo-signs by the run's performers; `fraction` of the pseudo-signs (not of
-    their demonstrations) validate, so early stopping and the open-set threshold see
-    signs the network never trained on, as the paper signs will be."""
-    demos = pseudo_demos(count, performers, repeats, seed, bad_rate, variability)
+                     fraction: float, bad_rate: float = 0.12, variability: float = 1.0,
+                     signers: int = SIGNERS) -> Vocabulary:
+    """`count` pseudo-signs by the run's `performers` and more people, `signers` in all
+    (when that is more); `fraction` of the pseudo-signs (not of their demonstrations)
+    validate, so early stopping and the open-set threshold see signs the network never
+    trained on, as the paper signs will be."""
+    demos = pseudo_demos(count, max(performers, signers), repeats, seed, bad_rate,
+                         variability)
     classes = np.array(demos.classes)
     rng = np.random.default_rng([seed, 17])
     held = rng.choice(classes, max(int(round(fraction * len(classes))), 2), replace=False)
     val = np.isin(demos.labels, held)
     return Vocabulary(demos, np.flatnonzero(~val), np.flatnonzero(val))
+
+
+def open_set_threshold(model: Any, images: np.ndarray, labels: np.ndarray,
+                       groups: np.ndarray | None = None, recall: float = RECALL) -> float:
+    """The distance under which `recall` of the one-shot matches fall: a demonstration
+    against another person's (another group's) demonstration of the same sign, on signs the
+    embedder did not train on. Not the cut that best separates known from unknown queries:
+    the unknown side depends on how many signs a library holds and how close they lie to
+    each other (3 taught of 40 well-spread pseudo-signs reject far more than 3 of the 16
+    paper signs, where Blue, Bye and Hi share handshape and palm), so that cut moves with
+    the library and does not transfer; the known side is the embedder's spread of one sign
+    across people, and the cut taken on held-out pseudo-signs let about `recall` of the
+    paper signs' one-shot matches through as well. Without two groups any other
+    demonstration of the sign counts."""
+    labels = np.asarray(labels)
+    groups = np.zeros(len(labels)) if groups is None else np.asarray(groups)
+    same = labels[:, None] == labels[None]
+    cross = same & (groups[:, None] != groups[None])
+    pairs = cross if cross.any() else same & ~np.eye(len(labels), dtype=bool)
+    if not pairs.any():
+        raise UserError("open-set calibration needs a sign with two demonstrations")
+    dist = cosine_distances(model.transform(images))
+    return float(np.quantile(dist[pairs], recall))
 
 
 def performer_pairs(groups: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:

@@ -67,9 +67,9 @@ def test_quick_preset_cnn_beats_both_baselines_and_robot_performs() -> None:
         for n in NWAYS:
             for baseline in ("dtw", "raw"):
                 assert m[f"{prefix}.cnn.{n}way"] >= m[f"{prefix}.{baseline}.{n}way"] + 0.05
-    # one-shot episodes with that network: 3 taught signs shown by the 5 other people,
-    # the 13 untaught ones by all 6 (seed 0: 0.80 / 0.90 and ≥ 0.75 / 0.67 on two
-    # versions of the CNN's training code; the threshold is the fragile part)
+    # one-shot episodes with that network: every person teaches 3 signs, the others show
+    # them, everyone shows the untaught ones (seed 0: 0.89 / 0.74; the threshold is the
+    # 90 %-recall cut of held-out pseudo-signs, see unseen.open_set_threshold)
     assert m["episodes.recognised"] >= 0.6
     assert m["episodes.unknown_rejected"] >= 0.6
     assert "cnn_strict_unseen" in result.models

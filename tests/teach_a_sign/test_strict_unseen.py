@@ -7,13 +7,19 @@ import pytest
 import torch
 
 import scenarios.teach_a_sign.embedder as embedder_module
+from common.errors import UserError
 from executors.serial import SerialExecutor
+from recognizers.metrics import cosine_distances
 from scenarios.components import Component
 from scenarios.teach_a_sign.data import synthetic_demos
 from scenarios.teach_a_sign.embedder import cached_embedder, preset_embedder
-from scenarios.teach_a_sign.lfd import calibrate_threshold
 from scenarios.teach_a_sign.protocol import baseline_distances, summary
-from scenarios.teach_a_sign.unseen import PROTOCOL, run_strict_unseen, vocabulary_split
+from scenarios.teach_a_sign.unseen import (
+    PROTOCOL,
+    open_set_threshold,
+    run_strict_unseen,
+    vocabulary_split,
+)
 
 torch.set_num_threads(1)
 
@@ -21,7 +27,9 @@ torch.set_num_threads(1)
 @pytest.mark.slow
 def test_cnn_beats_both_baselines_on_signs_it_never_trained_on() -> None:
     demos = synthetic_demos(performers=4, repeats=2, seed=0)
-    vocabulary = vocabulary_split(120, 4, 1, seed=0, fraction=0.2)
+    vocabulary = vocabulary_split(120, 4, 1, seed=0, fraction=0.2, signers=8)
+    # the run's 4 people and 4 more sign the pseudo-signs
+    assert sorted(set(vocabulary.demos.groups.tolist())) == [f"P{k:02d}" for k in range(1, 9)]
     trained = set(vocabulary.demos.labels[vocabulary.train].tolist())
     assert not trained & set(demos.classes)  # no paper sign in training
     assert not trained & set(vocabulary.demos.labels[vocabulary.val].tolist())
@@ -41,7 +49,7 @@ def test_default_embedder_is_trained_once_then_loaded_from_the_cache(tmp_path,
     monkeypatch.setenv("HRI_CACHE_DIR", str(tmp_path))
     spec = Component("recognizer", "triplet-cnn", (("width", 4), ("max_epochs", 2),
                                                    ("learning_rate", 0.05)))
-    model, threshold = cached_embedder(spec, seed=0, performers=2, vocabulary=12)
+    model, threshold = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2)
     stored = sorted(p.name for p in (tmp_path / "teach-a-sign").iterdir())
     assert [p.rsplit(".", 1)[1] for p in stored] == ["json", "safetensors"]
 
@@ -49,7 +57,7 @@ def test_default_embedder_is_trained_once_then_loaded_from_the_cache(tmp_path,
         raise AssertionError("trained again instead of loading the cache")
 
     monkeypatch.setattr(embedder_module, "train_embedder", no_training)
-    again, same = cached_embedder(spec, seed=0, performers=2, vocabulary=12)
+    again, same = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2)
     images = synthetic_demos(performers=2, repeats=1, seed=1).images[:5]
     np.testing.assert_allclose(again.transform(images), model.transform(images), atol=1e-6)
     assert same == threshold and np.isfinite(threshold)
@@ -62,13 +70,32 @@ class _Identity:
         return np.asarray(X)[:, :2]
 
 
-def test_threshold_calibrates_for_libraries_of_a_given_size_even_one_sign() -> None:
-    rng = np.random.default_rng(0)
-    centres = np.stack([np.cos(np.arange(8)), np.sin(np.arange(8))], axis=1)
-    labels = np.repeat(np.arange(8).astype(str), 4)
-    points = centres[labels.astype(int)] + rng.normal(0, 0.02, (32, 2))
-    groups = np.tile(["a", "b", "c", "d"], 8)
-    for taught in (0, 1, 3):
-        threshold = calibrate_threshold(_Identity(), points, labels, groups, taught=taught)
-        # between a sign's own spread and the gap to its neighbours on the circle
-        assert 0.0 < threshold < 1 - np.cos(1.0), taught
+def _circle(signs: int, people: int = 4, spread: float = 0.05, seed: int = 0):
+    rng = np.random.default_rng(seed)
+    angles = np.arange(signs) * 0.7
+    labels = np.repeat(np.arange(signs).astype(str), people)
+    points = np.stack([np.cos(angles), np.sin(angles)], 1)[labels.astype(int)]
+    groups = np.tile([f"P{k}" for k in range(people)], signs)
+    return points + rng.normal(0, spread, points.shape), labels, groups
+
+
+def test_open_set_threshold_lets_through_the_stated_share_of_one_shot_matches() -> None:
+    points, labels, groups = _circle(8)
+    threshold = open_set_threshold(_Identity(), points, labels, groups, recall=0.9)
+    dist = cosine_distances(points)
+    cross = (labels[:, None] == labels[None]) & (groups[:, None] != groups[None])
+    assert np.mean(dist[cross] <= threshold) == pytest.approx(0.9, abs=0.02)
+    # a rule of the known side only: a library of 3 of the signs or all 8 — the same cut,
+    # and so the same recall of a taught sign whatever else the library holds
+    few = np.isin(labels, ["0", "3", "6"])
+    assert open_set_threshold(_Identity(), points[few], labels[few], groups[few],
+                              recall=0.9) == pytest.approx(threshold, abs=0.01)
+    # one person only: any two demonstrations of a sign count
+    alone = open_set_threshold(_Identity(), points, labels, None, recall=0.9)
+    assert 0.0 < alone < 1 - np.cos(0.7)
+
+
+def test_open_set_threshold_refuses_signs_shown_once() -> None:
+    points, labels, groups = _circle(3, people=1)
+    with pytest.raises(UserError, match="two demonstrations"):
+        open_set_threshold(_Identity(), points, labels, groups)

@@ -1,0 +1,54 @@
+"""The episodes' design: every person teaches in turn, queries never use the teacher's takes."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from scenarios.teach_a_sign.data import Demos
+from scenarios.teach_a_sign.episodes import _lessons, _queries
+from scenarios.teach_a_sign.library import Example, SignLibrary
+
+
+def _demos() -> Demos:
+    """4 signs × 3 people × 2 takes; P3 has no take of sign D (both were bad)."""
+    rows = [(s, p) for p in ("P1", "P2", "P3") for s in "ABCD" for _ in range(2)
+            if (s, p) != ("D", "P3")]
+    labels = np.array([s for s, _ in rows])
+    groups = np.array([p for _, p in rows])
+    images = np.zeros((len(rows), 12, 50), np.float32)
+    images[:, 0, 0] = [ord(s) - ord("A") for s in labels]  # one axis per sign below
+    return Demos(labels, groups, images, [np.zeros((5, 12))] * len(rows), 60.0)
+
+
+def test_every_person_teaches_their_own_demonstrations_and_the_first_starts_as_told() -> None:
+    demos = _demos()
+    lessons = _lessons(demos, 2, ["C"], seed=0)
+    assert [who for who, _, _ in lessons] == ["P1", "P2", "P3"]
+    assert next(iter(lessons[0][1])) == "C"
+    for who, taught, never in lessons:
+        assert len(taught) == 2 and sorted([*taught, *never]) == list("ABCD")
+        for name, i in taught.items():  # the teacher's first take of that sign
+            assert demos.groups[i] == who and demos.labels[i] == name
+            assert i == np.flatnonzero((demos.labels == name) & (demos.groups == who))[0]
+    assert "D" not in lessons[2][1]  # P3 cannot teach a sign they never showed well
+    assert _lessons(demos, 2, ["C"], seed=0) == lessons  # deterministic from the seed
+
+
+def test_queries_show_taught_signs_by_others_and_untaught_ones_by_everybody() -> None:
+    demos = _demos()
+    embeddings = np.eye(4)[[ord(s) - ord("A") for s in demos.labels]]
+    taught = {"A": 0, "B": 2}  # P1's first takes
+    with SignLibrary(":memory:") as library:
+        library.set_model(None, 0.5, 4)
+        for name, i in taught.items():
+            library.teach(name, Example(name, embeddings[i], demos.images[i], (),
+                                        np.zeros(0), np.zeros((0, 0)), f"demo {i}"))
+        rows = _queries(library, embeddings, demos, "P1", taught, ["C", "D"])
+    known = [r for r in rows if not r["taught"].startswith("(")]
+    unknown = [r for r in rows if r["taught"].startswith("(")]
+    assert sorted((r["taught"], r["shown_by"]) for r in known) == [
+        ("A", "P2"), ("A", "P3"), ("B", "P2"), ("B", "P3")]
+    assert all(r["recognised"] == r["taught"] for r in known)
+    # C by all three, D by the two who showed it; all far from A and B → unknown
+    assert len(unknown) == 5 and all(r["recognised"] == "unknown" for r in unknown)
+    assert {r["teacher"] for r in rows} == {"P1"}
