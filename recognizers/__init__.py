@@ -23,6 +23,7 @@ REGISTRY.register("nearest-mean", "recognizers.nearest_mean:NearestMeanClassifie
 REGISTRY.register("1nn", "recognizers.nearest_mean:OneNearestNeighbour")
 REGISTRY.register("angle-knn", "recognizers.angle_knn:AngleKNN")
 REGISTRY.register("emg-cnn", "recognizers.emg_cnn:EmgCNN")
+REGISTRY.register("emg-td-lda", "recognizers.emg_features:EmgTdLda")
 REGISTRY.register("fusion-ensemble", "recognizers.fusion_ensemble:FusionEnsemble")
 
 REGISTRY.register("triplet-cnn", "recognizers.triplet_cnn:TripletCNN")

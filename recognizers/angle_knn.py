@@ -1,14 +1,19 @@
 """k-NN on finger joint angles: the vision half of the AdaRL-MDF ensemble.
 
 scikit-learn's `KNeighborsClassifier` does the work. Angles must be complete (NaN is a
-`UserError`), unless `impute_missing=True`: then prediction fills an occluded finger's
-NaN angle with the training mean (`SimpleImputer`), so k-NN alone still answers under
-occlusion — badly, which is why the ensemble falls back on sEMG instead.
+`UserError`), unless `impute_missing=True`: then prediction answers a window with
+angles missing as `missing` says. `"mean"` fills them with the training mean
+(`SimpleImputer`), so k-NN alone still answers under occlusion — badly, which is why
+the ensemble falls back on sEMG instead. `"seen"` finds the neighbours on the angles the
+window has (scikit-learn's nan-Euclidean distance, rescaled to all 15): right where a
+few angles are missing but the rest are clear, as when a recorder clamped the fingertips
+of an open hand at the interaction box's edge and mean-filled angles would read curled
+(the Leap evaluation scores such windows this way).
 """
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import ClassVar, Literal
 
 import numpy as np
 from sklearn.base import BaseEstimator, ClassifierMixin
@@ -20,18 +25,28 @@ from common.errors import UserError
 from common.params import check_ranges
 from common.ranges import AT_LEAST_ONE, Range
 
+MISSING = ("mean", "seen")
+
 
 class AngleKNN(ClassifierMixin, BaseEstimator):
     """k nearest neighbours (Euclidean, degrees) on the 15 window-mean joint angles."""
 
     param_ranges: ClassVar[dict[str, Range]] = {"n_neighbors": AT_LEAST_ONE}
 
-    def __init__(self, n_neighbors: int = 5, impute_missing: bool = False) -> None:
+    def __init__(self, n_neighbors: int = 5, impute_missing: bool = False,
+                 missing: Literal["mean", "seen"] = "mean") -> None:
         self.n_neighbors = n_neighbors
         self.impute_missing = impute_missing
+        self.missing = missing
+
+    def _check_missing(self) -> None:
+        if self.missing not in MISSING:
+            raise UserError(f"AngleKNN.missing: must be one of {', '.join(MISSING)}, got "
+                            f"{self.missing!r}")
 
     def fit(self, X: np.ndarray, y: np.ndarray) -> AngleKNN:
         check_ranges(self)
+        self._check_missing()
         try:
             X, y = validate_data(self, X, y, dtype=float)
         except ValueError as exc:
@@ -41,6 +56,9 @@ class AngleKNN(ClassifierMixin, BaseEstimator):
         # runs on OpenMP, so keep that to one thread on shared cores (the scenario
         # does): with more, thread hand-off cost up to 250 ms per window under load
         self.knn_ = KNeighborsClassifier(self.n_neighbors, algorithm="brute").fit(X, y)
+        # fitting only stores X: both ways of answering stay ready for set_params
+        self.seen_knn_ = KNeighborsClassifier(self.n_neighbors, algorithm="brute",
+                                              metric="nan_euclidean").fit(X, y)
         self.classes_ = self.knn_.classes_
         return self
 
@@ -59,7 +77,16 @@ class AngleKNN(ClassifierMixin, BaseEstimator):
             X = validate_data(self, X, reset=False, dtype=float, ensure_all_finite=finite)
         except ValueError as exc:
             raise UserError(f"k-NN angles: {exc}") from None
-        return self.knn_.predict_proba(self.imputer_.transform(X) if np.isnan(X).any() else X)
+        self._check_missing()
+        gaps = np.isnan(X).any(axis=1)
+        if not gaps.any():
+            return self.knn_.predict_proba(X)
+        # a window missing every angle has nothing to compare: the training mean answers
+        seen = gaps & ~np.isnan(X).all(axis=1) if self.missing == "seen" else np.zeros_like(gaps)
+        out = self.knn_.predict_proba(self.imputer_.transform(X))
+        if seen.any():
+            out[seen] = self.seen_knn_.predict_proba(X[seen])
+        return out
 
     def predict(self, X: np.ndarray) -> np.ndarray:
         proba = self.predict_proba(X)  # checks fitted before classes_ is read

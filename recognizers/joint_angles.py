@@ -7,6 +7,11 @@ intermediate) and DIP (intermediate, distal) — 15 angles for five fingers. The
 metacarpal has zero length in the Leap model, so its MCP angle uses the hand's
 `direction` as V1 (written here, not hidden in the data).
 
+A joint the reader found clamped to the interaction box's surface
+(`sensors.leap.LeapFinger.clamped`) is not where the hand is: every angle it takes part in
+(the angle at it and at its neighbours) is NaN — missing, as an occluded finger's — rather
+than a bend the hand never made (a flat hand clamped at the top of the box looks curled).
+
 The Kalman filter (Eqs. 1–4) is the scalar random-walk case (A = H = 1, B = 0) run for all
 angles at once: a missing measurement (finger occluded, hand lost) skips the measurement
 update, so the estimate holds and its covariance grows. Hand-written because it is six
@@ -35,10 +40,11 @@ def leap_angles(frames: list[LeapFrame]) -> tuple[np.ndarray, np.ndarray]:
     """Timestamps (µs) and raw angles `[n, 15]` of a recording (first hand of each frame).
 
     Vectorised over frames: joints are gathered into `[n, 5, 5, 3]` (NaN where a finger
-    is missing) and Eq. 5 runs on all bones at once.
+    is missing or a joint clamped) and Eq. 5 runs on all bones at once.
     """
     n = len(frames)
     joints = np.full((n, 5, 5, 3), np.nan)
+    clamped = np.zeros((n, 5, 5), dtype=bool)
     direction = np.full((n, 3), np.nan)
     for i, frame in enumerate(frames):
         if frame.hands:
@@ -46,11 +52,15 @@ def leap_angles(frames: list[LeapFrame]) -> tuple[np.ndarray, np.ndarray]:
             direction[i] = hand.direction
             for kind, finger in hand.fingers.items():
                 joints[i, kind] = finger.joints
+                if finger.clamped is not None:
+                    clamped[i, kind] = finger.clamped
     bones = np.diff(joints, axis=2)  # [n, 5, 4, 3]
     no_metacarpal = np.linalg.norm(bones[:, :, 0], axis=-1) < 1e-6  # the thumb
     bones[:, :, 0][no_metacarpal] = np.broadcast_to(
         direction[:, None, :], (n, 5, 3))[no_metacarpal]
     angles = bone_angle(bones[:, :, :-1], bones[:, :, 1:])  # [n, 5, 3]
+    # the angle at joint k + 1 spans joints k, k + 1 and k + 2
+    angles[clamped[:, :, :3] | clamped[:, :, 1:4] | clamped[:, :, 2:]] = np.nan
     return np.array([f.timestamp for f in frames], dtype=np.int64), angles.reshape(n, 15)
 
 

@@ -10,8 +10,11 @@ What the retraining sees: every vision-labelled window streamed so far — the k
 old ∪ new; with an armband turned by one electrode, old rock windows look like new
 scissors ones, so the old set contradicts the new and must not outvote it.
 `mode="scratch"` retrains a fresh DCNN on old ∪ stream (the paper's reading),
-`mode="finetune"` continues from the current weights on the stream only (the default:
-it is the one that restores accuracy quickly).
+`mode="finetune"` continues from the current weights on the stream (the default: it is
+the one that restores accuracy quickly). With `realign` (default) and a DCNN that has
+`realign(X, y)`, the armband's turn is found first (the electrode shift under which the
+network explains the stream's vision labels); the old windows, read through that turn,
+hold again and are replayed beside the stream, so the fine-tuning does not forget them.
 Windows without a vision label (occluded) are never kept: nothing can label them.
 """
 
@@ -40,7 +43,7 @@ class UpdatingModule:
 
     def __init__(self, dcnn: EmgCNN, s_old: np.ndarray, y_old: np.ndarray, eta: int = 40,
                  mode: Literal["finetune", "scratch"] = "finetune", finetune_epochs: int = 15,
-                 ensemble: FusionEnsemble | None = None) -> None:
+                 ensemble: FusionEnsemble | None = None, realign: bool = True) -> None:
         if mode not in ("finetune", "scratch"):
             raise UserError(f"updating mode must be finetune or scratch, got {mode!r}")
         if eta < 1:
@@ -48,6 +51,7 @@ class UpdatingModule:
         self.dcnn, self.ensemble = dcnn, ensemble
         self._s_old, self._y_old = np.asarray(s_old, dtype=np.float32), np.asarray(y_old)
         self.eta, self.mode, self.finetune_epochs = eta, mode, finetune_epochs
+        self.realign = realign
         self._stream_s: list[np.ndarray] = []
         self._stream_y: list[object] = []
         self.pending = 0  # L_dnew: kept (inconsistent) windows since the last retraining
@@ -85,6 +89,21 @@ class UpdatingModule:
             self._retrain()
         return y_s
 
+    def _with_replay(self, dcnn: EmgCNN, s_new: np.ndarray,
+                     y_new: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """A DCNN that can `realign` finds the armband's turn first; the old windows, seen
+        through the same turn, then still hold and are replayed beside the stream (as many
+        as the stream has), so fine-tuning does not forget them. Without `realign` the old
+        frame is unknown and the stream is used alone."""
+        if not (self.realign and hasattr(dcnn, "realign")):
+            return s_new, y_new
+        shift = dcnn.realign(s_new, y_new)
+        rng = np.random.default_rng(self.retrains)
+        pick = rng.choice(len(self._s_old), min(len(s_new), len(self._s_old)), replace=False)
+        old = self._s_old[pick].reshape(len(pick), dcnn.n_channels, -1)
+        old = np.roll(old, shift, axis=1).reshape((len(pick), *s_new.shape[1:]))
+        return np.concatenate([s_new, old]), np.concatenate([y_new, self._y_old[pick]])
+
     def _retrain(self) -> None:
         start = time.perf_counter()
         s_new, y_new = np.stack(self._stream_s), np.asarray(self._stream_y)  # all streamed
@@ -93,9 +112,8 @@ class UpdatingModule:
             dcnn = clone(old).fit(np.concatenate([self._s_old, s_new]),
                                   np.concatenate([self._y_old, y_new]))
         else:
-            dcnn = clone(old)
-            dcnn.classes_, dcnn.module_ = old.classes_, copy.deepcopy(old.module_)
-            dcnn.n_features_in_ = old.n_features_in_
+            dcnn = copy.deepcopy(old)  # every fitted part (weights, statistics) carried over
+            s_new, y_new = self._with_replay(dcnn, s_new, y_new)
             dcnn.partial_fit(s_new, y_new, epochs=self.finetune_epochs)
         self.dcnn = dcnn  # line 5: only the DCNN is retrained
         if self.ensemble is not None:  # line 6–7: the new ensemble, same k-NN

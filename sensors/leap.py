@@ -20,79 +20,54 @@ Two eras of the service are read alike:
 
 Device events and other non-frame messages are skipped and counted; coordinates are not
 range-checked (the service reports hands at and beyond its interaction box's edges).
+Some recorders clamp coordinates to the box instead (its `normalizePoint(clamp=True)`
+mapped back to millimetres): a joint lying on the surface of the frame's
+`interactionBox` (to `CLAMP_TOLERANCE_MM`, inside it on every axis) is marked in
+`LeapFinger.clamped`, since its true position lies somewhere beyond; the joint angles
+treat such joints as not seen (`recognizers.joint_angles`).
 
-The writer emits the 2.1–2.3 field set exactly as the real 2.1+ frame of leapjs's tests
-has it (see `sensors.leap_model` for the geometry), announcing service `SERVICE_VERSION`.
-Only the fields the pipeline uses are read back into `LeapFrame`. Leap coordinates:
-millimetres, x right, y up (away from the device), z toward the user.
+The writer (`write_leap`, `frames_to_json`: `sensors.leap_json`) emits the 2.1–2.3 field
+set exactly as the real 2.1+ frame of leapjs's tests has it (see `sensors.leap_model` for
+the geometry), announcing service `SERVICE_VERSION`. Only the fields the pipeline uses
+are read back into `LeapFrame`. Leap coordinates: millimetres, x right, y up (away from
+the device), z toward the user.
 """
 
 from __future__ import annotations
 
+import gc
 import json
-from dataclasses import dataclass, field
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
 from common.errors import UserError
 from sensors import leap_model
+from sensors.leap_frames import (
+    CLAMP_TOLERANCE_MM,
+    InteractionBox,
+    LeapFinger,
+    LeapFrame,
+    LeapHand,
+    LeapRecording,
+)
+from sensors.leap_json import (
+    INTERACTION_BOX,
+    JOINT_FIELDS,
+    PROTOCOL_VERSION,
+    SERVICE_VERSION,
+    frames_to_json,
+    write_leap,
+)
 
-PROTOCOL_VERSION = 6
-SERVICE_VERSION = "2.3.1+33747"
-JOINT_FIELDS = ("carpPosition", "mcpPosition", "pipPosition", "dipPosition", "btipPosition")
+__all__ = ["CLAMP_TOLERANCE_MM", "INTERACTION_BOX", "JOINT_FIELDS", "PROTOCOL_VERSION",
+           "SERVICE_VERSION", "InteractionBox", "LeapFinger", "LeapFrame", "LeapHand",
+           "LeapRecording", "check_version", "frames_to_json", "is_event", "is_version",
+           "load_leap", "parse_frame", "read_leap", "write_leap"]
+
 HAND_VECTORS = ("palmPosition", "palmNormal", "direction")
-#: the interaction box both real recordings report
-INTERACTION_BOX = {"center": [0.0, 200.0, 0.0], "size": [235.247, 235.247, 147.751]}
-
-
-@dataclass(frozen=True)
-class LeapFinger:
-    """One pointable: `joints` is `float[5, 3]` in `JOINT_FIELDS` order (base → tip), mm.
-
-    From a service 2.0 frame, carp equals mcp and btip is derived from `tipPosition`
-    (see the module doc).
-    """
-
-    type: int
-    joints: np.ndarray
-
-
-@dataclass(frozen=True)
-class LeapHand:
-    """A tracked hand; `fingers` maps finger type (0 thumb … 4 pinky) to its joints.
-
-    A finger the device lost (occluded) is simply absent from `fingers`.
-    """
-
-    id: int
-    handedness: str  # "left" or "right", the Leap "type" field
-    palm_position: np.ndarray
-    palm_normal: np.ndarray
-    direction: np.ndarray
-    fingers: dict[int, LeapFinger] = field(default_factory=dict)
-
-
-@dataclass(frozen=True)
-class LeapFrame:
-    """One tracking frame; `hands` is empty when no hand is in view."""
-
-    id: int
-    timestamp: int  # microseconds, device clock
-    hands: tuple[LeapHand, ...] = ()
-
-
-@dataclass(frozen=True)
-class LeapRecording:
-    """A recording read whole: its frames, every message after the version line as
-    recorded (frames and events, for a replay), the version message, events skipped."""
-
-    frames: list[LeapFrame]
-    messages: list[dict]
-    version: dict
-    events: int
-
-
 def _vector(value: object, where: str) -> np.ndarray:
     if not (isinstance(value, list) and len(value) == 3):
         raise UserError(f"{where}: expected a list of 3 numbers, got {value!r}")
@@ -134,21 +109,118 @@ def check_version(obj: dict, where: str) -> None:
                         f"this reader knows protocol {PROTOCOL_VERSION}")
 
 
-def _finger_joints(p: dict, at: str) -> np.ndarray:
-    """carp, mcp, pip, dip, btip of one pointable of either service era."""
+def _finger(p: dict, kind: int, at: str, box: InteractionBox | None) -> LeapFinger:
+    """carp, mcp, pip, dip, btip of one pointable of either service era, and which of
+    them a recorder clamped to `box` (a btip extended from a clamped tip is clamped)."""
     mcp, pip, dip = (_vector(_require(p, k, at), f"{at}.{k}")
                      for k in ("mcpPosition", "pipPosition", "dipPosition"))
     carp = _vector(p["carpPosition"], f"{at}.carpPosition") if "carpPosition" in p else mcp
+    measured = None
     if "btipPosition" in p:
         btip = _vector(p["btipPosition"], f"{at}.btipPosition")
     else:
-        tip = _vector(_require(p, "tipPosition", at), f"{at}.tipPosition")
-        btip = leap_model.btip_from_tip(dip, tip)
-    return np.stack([carp, mcp, pip, dip, btip])
+        measured = _vector(_require(p, "tipPosition", at), f"{at}.tipPosition")
+        btip = leap_model.btip_from_tip(dip, measured)
+    joints = np.stack([carp, mcp, pip, dip, btip])
+    if box is None:
+        return LeapFinger(kind, joints)
+    clamped = box.clamped(joints)
+    if measured is not None:
+        clamped[4] |= box.clamped(measured)
+    return LeapFinger(kind, joints, clamped if clamped.any() else None)
+
+
+def _box(obj: dict, where: str) -> InteractionBox | None:
+    """The frame's `interactionBox` (optional; sizes must be positive)."""
+    raw = obj.get("interactionBox")
+    if raw is None:
+        return None
+    at = f"{where}: interactionBox"
+    if not isinstance(raw, dict):
+        raise UserError(f"{at}: must be an object with 'center' and 'size'")
+    center = _vector(_require(raw, "center", at), f"{at}.center")
+    size = _vector(_require(raw, "size", at), f"{at}.size")
+    if np.any(size <= 0):
+        raise UserError(f"{at}.size: must be positive, got {raw['size']!r}")
+    return InteractionBox(center, size)
+
+
+def _is_int(value: object) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _quick_frame(obj: object) -> LeapFrame | None:
+    """`parse_frame`'s frame from one numpy conversion of all its vectors rather than a
+    few numpy calls per joint, or None when anything in `obj` is off (missing, mistyped,
+    not finite): the field-by-field parser then says what."""
+    if not isinstance(obj, dict):
+        return None
+    try:
+        frame_id, stamp, hands_raw, pointables = (obj["id"], obj["timestamp"], obj["hands"],
+                                                  obj["pointables"])
+        raw_box = obj.get("interactionBox")
+        if not (_is_int(frame_id) and _is_int(stamp) and isinstance(hands_raw, list)
+                and isinstance(pointables, list) and isinstance(raw_box, dict | None)):
+            return None
+        rows, fingers = [], []
+        for p in pointables:
+            if not isinstance(p, dict):
+                return None
+            if p.get("tool", False):
+                continue
+            kind, hand_id, mcp = p["type"], p["handId"], p["mcpPosition"]
+            if not (_is_int(kind) and 0 <= kind <= 4 and _is_int(hand_id)):
+                return None
+            rows += [p.get("carpPosition", mcp), mcp, p["pipPosition"], p["dipPosition"],
+                     p["btipPosition" if "btipPosition" in p else "tipPosition"]]
+            fingers.append((hand_id, kind, "btipPosition" not in p))
+        for h in hands_raw:
+            if not (isinstance(h, dict) and _is_int(h["id"]) and h["type"] in ("left", "right")):
+                return None
+            rows += [h[k] for k in HAND_VECTORS]
+        rows += [] if raw_box is None else [raw_box["center"], raw_box["size"]]
+        values = np.array(rows, dtype=float)
+    except (KeyError, TypeError, ValueError, OverflowError):
+        return None
+    if values.shape != (len(rows), 3) or not np.isfinite(values).all():
+        return None
+    return _assemble(values, fingers, hands_raw, raw_box is not None, frame_id, stamp)
+
+
+def _assemble(values: np.ndarray, fingers: list[tuple[int, int, bool]], hands_raw: list,
+              has_box: bool, frame_id: int, stamp: int) -> LeapFrame | None:
+    """`_quick_frame`'s frame from its vectors: per finger (hand id, kind, only a
+    `tipPosition`) carp … btip, then each hand's `HAND_VECTORS`, then the box's."""
+    joints = values[:5 * len(fingers)].reshape(-1, 5, 3)
+    box = InteractionBox(values[-2], values[-1]) if has_box else None
+    if box is not None and np.any(box.size <= 0):
+        return None
+    measured = [i for i, (_, _, tip_only) in enumerate(fingers) if tip_only]
+    tips = joints[measured, 4]
+    joints[measured, 4] = leap_model.btip_from_tip(joints[measured, 3], tips)
+    clamped = None
+    if box is not None:
+        clamped = box.clamped(joints)
+        clamped[measured, 4] |= box.clamped(tips)
+    any_clamped = [False] * len(fingers) if clamped is None else clamped.any(axis=1).tolist()
+    by_hand: dict[int, dict[int, LeapFinger]] = {}
+    for i, (hand_id, kind, _) in enumerate(fingers):
+        marks = clamped[i] if clamped is not None and any_clamped[i] else None
+        by_hand.setdefault(hand_id, {})[kind] = LeapFinger(kind, joints[i], marks)
+    vectors = values[5 * len(fingers):].reshape(-1, 3)
+    hands = tuple(LeapHand(h["id"], h["type"], *vectors[3 * i:3 * i + 3],
+                           by_hand.get(h["id"], {})) for i, h in enumerate(hands_raw))
+    return LeapFrame(frame_id, stamp, hands, box)
 
 
 def parse_frame(obj: object, where: str) -> LeapFrame:
     """A decoded JSON frame → `LeapFrame`; `where` (file:line) prefixes every error."""
+    frame = _quick_frame(obj)
+    return _checked_frame(obj, where) if frame is None else frame
+
+
+def _checked_frame(obj: object, where: str) -> LeapFrame:
+    """`parse_frame` field by field, raising for the first field that is off."""
     if not isinstance(obj, dict):
         raise UserError(f"{where}: a frame must be a JSON object")
     frame_id = _integer(obj, "id", where)
@@ -157,6 +229,7 @@ def parse_frame(obj: object, where: str) -> LeapFrame:
     pointables = _require(obj, "pointables", where)
     if not isinstance(hands_raw, list) or not isinstance(pointables, list):
         raise UserError(f"{where}: fields 'hands' and 'pointables' must be lists")
+    box = _box(obj, where)
     fingers: dict[int, dict[int, LeapFinger]] = {}
     for i, p in enumerate(pointables):
         at = f"{where}: pointables[{i}]"
@@ -167,8 +240,7 @@ def parse_frame(obj: object, where: str) -> LeapFrame:
         kind = _integer(p, "type", at)
         if not 0 <= kind <= 4:
             raise UserError(f"{at}: field 'type' must be 0..4 (thumb..pinky), got {kind}")
-        joints = _finger_joints(p, at)
-        fingers.setdefault(_integer(p, "handId", at), {})[kind] = LeapFinger(kind, joints)
+        fingers.setdefault(_integer(p, "handId", at), {})[kind] = _finger(p, kind, at, box)
     hands = []
     for i, h in enumerate(hands_raw):
         at = f"{where}: hands[{i}]"
@@ -180,7 +252,21 @@ def parse_frame(obj: object, where: str) -> LeapFrame:
             raise UserError(f"{at}: field 'type' must be 'left' or 'right', got {side!r}")
         palm, normal, direction = (_vector(_require(h, k, at), f"{at}.{k}") for k in HAND_VECTORS)
         hands.append(LeapHand(hand_id, side, palm, normal, direction, fingers.get(hand_id, {})))
-    return LeapFrame(frame_id, timestamp, tuple(hands))
+    return LeapFrame(frame_id, timestamp, tuple(hands), box)
+
+
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Decoded JSON holds no reference cycles, so the cyclic collector finds nothing in a
+    recording; left on, it rescans the growing heap of messages every few thousand
+    allocations, which took half the time of reading one."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def load_leap(path: str | Path) -> LeapRecording:
@@ -204,26 +290,27 @@ def load_leap(path: str | Path) -> LeapRecording:
     messages: list[dict] = []
     version: dict = {"serviceVersion": SERVICE_VERSION, "version": PROTOCOL_VERSION}
     events = 0
-    for number, line in enumerate(text.splitlines(), start=1):
-        if not line.strip():
-            continue
-        where = f"{path}:{number}"
-        try:
-            obj = json.loads(line)
-        except json.JSONDecodeError as exc:
-            raise UserError(f"{where}: not valid JSON ({exc.msg})") from None
-        if is_version(obj):
-            check_version(obj, where)
-            version = obj
-            continue
-        messages.append(obj)
-        if is_event(obj):
-            events += 1
-            continue
-        frame = parse_frame(obj, where)
-        if frames and frame.timestamp <= frames[-1].timestamp:
-            raise UserError(f"{where}: field 'timestamp' {frame.timestamp} does not increase")
-        frames.append(frame)
+    with _collector_paused():
+        for number, line in enumerate(text.splitlines(), start=1):
+            if not line.strip():
+                continue
+            where = f"{path}:{number}"
+            try:
+                obj = json.loads(line)
+            except json.JSONDecodeError as exc:
+                raise UserError(f"{where}: not valid JSON ({exc.msg})") from None
+            if is_version(obj):
+                check_version(obj, where)
+                version = obj
+                continue
+            messages.append(obj)
+            if is_event(obj):
+                events += 1
+                continue
+            frame = parse_frame(obj, where)
+            if frames and frame.timestamp <= frames[-1].timestamp:
+                raise UserError(f"{where}: field 'timestamp' {frame.timestamp} does not increase")
+            frames.append(frame)
     if not frames:
         raise UserError(f"{path}: no tracking frames")
     return LeapRecording(frames, messages, version, events)
@@ -232,108 +319,3 @@ def load_leap(path: str | Path) -> LeapRecording:
 def read_leap(path: str | Path) -> list[LeapFrame]:
     """The frames of a recording (see `load_leap` for what is checked and skipped)."""
     return load_leap(path).frames
-
-
-def _round(v: np.ndarray, digits: int = 3) -> list[float]:
-    """Millimetres to 0.01 mm and unit vectors to 0.001 keep a line near 4 kB."""
-    return [round(float(c), digits) for c in v]
-
-
-_NO_MOTION = {"r": [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], "s": 1.0,
-              "t": [0.0, 0.0, 0.0]}
-
-
-class LeapEncoder:
-    """`LeapFrame`s → the service's 2.1–2.3 JSON, frame after frame.
-
-    Stateful because `timeVisible` (seconds a hand or finger has been in view) and the
-    velocities depend on the frames before. Motion factors (`r`, `s`, `t`) are sent as
-    "no motion", touch emulation as "none" and the grasped sphere as a rough function of
-    `grabStrength`: the pipeline reads none of them.
-    """
-
-    def __init__(self) -> None:
-        self._seen: dict[tuple[int, int], tuple[int, int, np.ndarray]] = {}
-        self._last_stamp: int | None = None
-
-    def _track(self, key: tuple[int, int], stamp: int, point: np.ndarray,
-               live: set) -> tuple[float, list[float]]:
-        """(seconds in view, velocity mm/s) of a hand (finger −1) or finger."""
-        live.add(key)
-        first, last_stamp, last = self._seen.get(key, (stamp, stamp, point))
-        dt = (stamp - last_stamp) / 1e6
-        velocity = (point - last) / dt if dt > 0 else np.zeros(3)
-        self._seen[key] = (first, stamp, point)
-        return round((stamp - first) / 1e6, 6), _round(velocity, 2)
-
-    def encode(self, frame: LeapFrame) -> dict:
-        live: set = set()
-        hands, pointables = [], []
-        for hand in frame.hands:
-            joints = {k: f.joints for k, f in hand.fingers.items()}
-            seen, velocity = self._track((hand.id, -1), frame.timestamp, hand.palm_position,
-                                         live)
-            hands.append(self._hand(hand, joints, seen, velocity))
-            for kind, j in sorted(joints.items()):
-                tip = leap_model.tip_position(j)
-                seen_f, tip_velocity = self._track((hand.id, kind), frame.timestamp, tip, live)
-                pointables.append(self._pointable(hand, kind, j, tip, seen_f, tip_velocity))
-        self._seen = {k: v for k, v in self._seen.items() if k in live}  # lost: start again
-        dt = None if self._last_stamp is None else frame.timestamp - self._last_stamp
-        self._last_stamp = frame.timestamp
-        rate = round(1e6 / dt, 3) if dt else 115.0
-        return {"currentFrameRate": rate, "hands": hands, "id": frame.id,
-                "interactionBox": INTERACTION_BOX, "pointables": pointables, **_NO_MOTION,
-                "timestamp": frame.timestamp}
-
-    @staticmethod
-    def _hand(hand: LeapHand, joints: dict[int, np.ndarray], seen: float,
-              velocity: list[float]) -> dict:
-        grab = leap_model.grab_strength(hand.direction, joints)
-        radius = float(np.clip(60.0 + 240.0 * (1.0 - grab) ** 4, 60.0, 300.0))
-        palm = _round(hand.palm_position, 2)
-        return {
-            "confidence": 1.0, "direction": _round(hand.direction), "grabStrength": round(grab, 4),
-            "id": hand.id, "palmNormal": _round(hand.palm_normal), "palmPosition": palm,
-            "palmVelocity": velocity, "palmWidth": round(leap_model.palm_width(joints), 2),
-            "pinchStrength": round(leap_model.pinch_strength(joints), 4), **_NO_MOTION,
-            "sphereCenter": _round(hand.palm_position + 0.9 * radius * hand.palm_normal, 2),
-            "sphereRadius": round(radius, 2), "stabilizedPalmPosition": palm,
-            "timeVisible": seen, "type": hand.handedness,
-        }
-
-    @staticmethod
-    def _pointable(hand: LeapHand, kind: int, j: np.ndarray, tip: np.ndarray, seen: float,
-                   velocity: list[float]) -> dict:
-        bases = leap_model.bone_bases(j, hand.direction, hand.palm_normal, hand.handedness)
-        bone = np.linalg.norm(np.diff(j, axis=0), axis=1)
-        return {
-            "bases": [[_round(row) for row in basis] for basis in bases],
-            **{name: _round(p, 2) for name, p in zip(JOINT_FIELDS, j, strict=True)},
-            "direction": _round(-bases[2][2]),
-            "extended": bool(bone[1:].sum() * 0.9 < np.linalg.norm(j[4] - j[1])),
-            "handId": hand.id, "id": hand.id * 10 + kind,
-            "length": round(leap_model.finger_length(kind, j), 3),
-            "stabilizedTipPosition": _round(tip, 2), "timeVisible": seen,
-            "tipPosition": _round(tip, 2), "tipVelocity": velocity, "tool": False,
-            "touchDistance": 1.0, "touchZone": "none", "type": kind,
-            "width": leap_model.WIDTH_MM[kind],
-        }
-
-
-def frames_to_json(frames: list[LeapFrame]) -> list[dict]:
-    """The messages the service would send for `frames`, in order."""
-    encoder = LeapEncoder()
-    return [encoder.encode(frame) for frame in frames]
-
-
-def write_leap(path: str | Path, frames: list[LeapFrame]) -> None:
-    """Write the version message and then one JSON frame per line."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", encoding="utf-8") as fh:
-        fh.write(json.dumps({"serviceVersion": SERVICE_VERSION, "version": PROTOCOL_VERSION}))
-        fh.write("\n")
-        for message in frames_to_json(frames):
-            fh.write(json.dumps(message, separators=(",", ":")))
-            fh.write("\n")

@@ -33,14 +33,20 @@ WIDTH_MM = (20.6, 19.7, 19.3, 18.4, 16.3)
 _STRAIGHT = 0.05  # sin of the bend below which a finger's flexion axis is ill-defined
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    n = np.linalg.norm(v)
-    return v / n if n > 1e-9 else np.zeros(3)
+def _units(v: np.ndarray) -> np.ndarray:
+    """Each row of `v[..., 3]` over its length; rows no longer than 1e-9 become zero."""
+    n = _norms(v)[..., None]
+    return np.divide(v, n, out=np.zeros_like(v), where=n > 1e-9)
+
+
+def _norms(v: np.ndarray) -> np.ndarray:
+    """Row lengths, summed as `np.linalg.norm` of one row sums them (bit for bit)."""
+    return np.sqrt(np.sum(v * v, axis=-1))
 
 
 def tip_position(joints: np.ndarray) -> np.ndarray:
-    """`tipPosition` of a finger whose joints are carp, mcp, pip, dip, btip."""
-    return joints[3] + TIP_FRACTION * (joints[4] - joints[3])
+    """`tipPosition` of fingers whose joints (`[..., 5, 3]`) are carp, mcp, pip, dip, btip."""
+    return joints[..., 3, :] + TIP_FRACTION * (joints[..., 4, :] - joints[..., 3, :])
 
 
 def btip_from_tip(dip: np.ndarray, tip: np.ndarray) -> np.ndarray:
@@ -48,59 +54,72 @@ def btip_from_tip(dip: np.ndarray, tip: np.ndarray) -> np.ndarray:
     return dip + (tip - dip) / TIP_FRACTION
 
 
-def finger_length(kind: int, joints: np.ndarray) -> float:
-    """The `length` field: a fixed fraction of the three phalanges (see the module doc)."""
-    phalanges = np.linalg.norm(np.diff(joints[1:], axis=0), axis=1).sum()
-    return float(LENGTH_FRACTION[kind] * phalanges)
+def _phalanges(joints: np.ndarray) -> np.ndarray:
+    """Proximal + intermediate + distal bone length of fingers `joints[..., 5, 3]`."""
+    return _norms(np.diff(joints[..., 1:, :], axis=-2)).sum(axis=-1)
+
+
+def finger_length(joints: np.ndarray) -> np.ndarray:
+    """The `length` field of a hand's fingers `joints[..., 5 kinds, 5, 3]` (thumb …
+    pinky): a fixed fraction of the three phalanges (see the module doc)."""
+    return np.asarray(LENGTH_FRACTION) * _phalanges(joints)
+
+
+def extended(joints: np.ndarray) -> np.ndarray:
+    """The `extended` flag of fingers `joints[..., 5, 3]`: the tip is more than 0.9 of the
+    phalanges' length from the knuckle."""
+    return _phalanges(joints) * 0.9 < _norms(joints[..., 4, :] - joints[..., 1, :])
 
 
 def bone_bases(joints: np.ndarray, hand_direction: np.ndarray, palm_normal: np.ndarray,
-               handedness: str) -> np.ndarray:
-    """`float[4, 3, 3]`: each bone's basis (rows x, y, z) as the service reports it."""
-    bones = np.diff(joints, axis=0)
-    zs = []
-    for bone in bones:
-        z = -_unit(bone)
-        zs.append(z if z.any() else -_unit(hand_direction))
-    lateral = np.cross(zs[1], palm_normal)  # toward the little finger of a right hand
-    flexion = np.cross(bones[1], bones[3])
-    bent = np.linalg.norm(flexion) > _STRAIGHT * np.linalg.norm(bones[1]) * \
-        np.linalg.norm(bones[3])
-    axis = flexion if bent else lateral
-    if axis @ lateral < 0:
-        axis = -axis
-    out = np.empty((4, 3, 3))
-    for k, z in enumerate(zs):
-        x = _unit(axis - (axis @ z) * z)
-        if not x.any():  # the axis lies along the bone: any perpendicular will do
-            x = _unit(np.cross(z, [0.0, 1.0, 0.0])) if abs(z[1]) < 0.9 else \
-                _unit(np.cross(z, [1.0, 0.0, 0.0]))
-        y = np.cross(z, x)
-        out[k] = (x if handedness == "right" else -x, y, z)
-    return out
+               right: np.ndarray) -> np.ndarray:
+    """`float[n, 4, 3, 3]`: each bone's basis (rows x, y, z) as the service reports it, for
+    `n` fingers at once — `joints[n, 5, 3]`, their hands' `direction` and `palmNormal`
+    `[n, 3]`, `right[n]` for a right hand — since a finger at a time is slow in Python."""
+    bones = np.diff(joints, axis=1)
+    lengths = _norms(bones)
+    zs = -_units(bones)
+    zs = np.where(zs.any(axis=2)[..., None], zs, -_units(hand_direction)[:, None])
+    lateral = np.cross(zs[:, 1], palm_normal)  # toward the little finger of a right hand
+    flexion = np.cross(bones[:, 1], bones[:, 3])
+    bent = _norms(flexion) > _STRAIGHT * lengths[:, 1] * lengths[:, 3]
+    axis = np.where(bent[:, None], flexion, lateral)
+    axis = np.where((np.sum(axis * lateral, axis=1) < 0)[:, None], -axis, axis)
+    x = _units(axis[:, None] - np.sum(axis[:, None] * zs, axis=2)[..., None] * zs)
+    # where the axis lies along the bone any perpendicular will do
+    other = np.where((np.abs(zs[..., 1]) < 0.9)[..., None],
+                     _units(np.cross(zs, [0.0, 1.0, 0.0])), _units(np.cross(zs, [1.0, 0.0, 0.0])))
+    x = np.where(x.any(axis=2)[..., None], x, other)
+    y = np.cross(zs, x)
+    return np.stack([np.where(right[:, None, None], x, -x), y, zs], axis=2)
 
 
-def grab_strength(hand_direction: np.ndarray, fingers: dict[int, np.ndarray]) -> float:
-    """0 open … 1 fist, from how far the four fingers' distal bones turn from the hand's
-    direction (the service's dead zone: 0 until they average about 60°)."""
-    turns = [(1.0 - _unit(j[4] - j[3]) @ _unit(hand_direction)) / 2
-             for kind, j in fingers.items() if kind]
-    if not turns:
-        return 0.0
-    return float(np.clip((np.mean(turns) - 0.27) / 0.57, 0.0, 1.0))
+def grab_strength(hand_direction: np.ndarray, joints: np.ndarray,
+                  order: np.ndarray) -> np.ndarray:
+    """0 open … 1 fist per hand, from how far the four fingers' distal bones turn from
+    the hand's direction (the service's dead zone: 0 until they average about 60°).
+
+    `joints[h, 5, 5, 3]` by finger kind; `order[h, 4]`: the kinds (1–4) the hand has, in
+    the order its fingers are listed (the turns are summed so), −1 padded."""
+    distal = _units(joints[:, :, 4] - joints[:, :, 3])
+    turns = (1.0 - np.sum(distal * _units(hand_direction)[:, None], axis=2)) / 2
+    listed = np.where(order < 0, 0.0, np.take_along_axis(turns, np.maximum(order, 0), axis=1))
+    count = np.sum(order >= 0, axis=1)
+    mean = np.sum(listed, axis=1) / np.maximum(count, 1)
+    return np.where(count > 0, np.clip((mean - 0.27) / 0.57, 0.0, 1.0), 0.0)
 
 
-def pinch_strength(fingers: dict[int, np.ndarray]) -> float:
-    """0 … 1 as the thumb tip comes from 65 mm to within 15 mm of another finger's tip."""
-    if 0 not in fingers or len(fingers) < 2:
-        return 0.0
-    thumb = tip_position(fingers[0])
-    gap = min(np.linalg.norm(tip_position(j) - thumb) for k, j in fingers.items() if k)
-    return float(np.clip((65.0 - gap) / 50.0, 0.0, 1.0))
+def pinch_strength(joints: np.ndarray, present: np.ndarray) -> np.ndarray:
+    """0 … 1 per hand as the thumb tip comes from 65 mm to within 15 mm of another finger's
+    tip; `joints[h, 5, 5, 3]` by finger kind, `present[h, 5]` which the hand has."""
+    tips = tip_position(joints)
+    gaps = np.where(present[:, 1:], _norms(tips[:, 1:] - tips[:, :1]), np.inf)
+    pinch = np.clip((65.0 - gaps.min(axis=1, initial=np.inf)) / 50.0, 0.0, 1.0)
+    return np.where(present[:, 0] & present[:, 1:].any(axis=1), pinch, 0.0)
 
 
-def palm_width(fingers: dict[int, np.ndarray]) -> float:
-    """1.4 × the index-to-pinky knuckle distance (the real frame: 92.5 mm over 66 mm)."""
-    if 1 in fingers and 4 in fingers:
-        return float(1.4 * np.linalg.norm(fingers[1][1] - fingers[4][1]))
-    return 85.0
+def palm_width(joints: np.ndarray, present: np.ndarray) -> np.ndarray:
+    """1.4 × the index-to-pinky knuckle distance per hand (the real frame: 92.5 mm over
+    66 mm), 85 mm without both (arguments as `pinch_strength`)."""
+    width = 1.4 * _norms(joints[:, 1, 1] - joints[:, 4, 1])
+    return np.where(present[:, 1] & present[:, 4], width, 85.0)

@@ -81,6 +81,9 @@ class RPSMatchConfig:
                               "neither)", "data")
     source_seconds: float = setting(2.0, "seconds a live source is read for", "data",
                                     POSITIVE)
+    leap_eval: str = setting(
+        "", "a folder of labelled Leap recordings (rock/, paper/, scissors/ of *.jsonl) "
+        "the run's vision recognizer is scored on (needs recognition; blank: none)", "data")
     humans: str = setting(
         "", "recorded people every fair-play agent replays: an rps-human CSV (gzip or "
         "plain), 'shared' for rps-human/ in data_dir (skipped where it does not exist), "
@@ -91,6 +94,10 @@ class RPSMatchConfig:
     emg: Component = component(
         "emg-cnn", "classifies a window's raw 8-channel sEMG (the updating module "
         "retrains it)", needs=("fit", "predict_proba"))
+    emg_baseline: Component = component(
+        "emg-td-lda", "the sEMG baseline scored beside emg: Table 1, the interference "
+        "table, every Roshambo protocol (it must fit [n, 8, samples] windows)",
+        needs=("fit", "predict"))
     fusion: Component = component(
         "fusion-ensemble", "fuses the vision and emg members' probabilities (EMG alone "
         "when the fingers are occluded)",
@@ -164,6 +171,9 @@ class RPSMatchConfig:
         if "recognition" not in self.stages and ("robot" in self.stages or self.leap_source):
             raise UserError("field 'stages': the robot rounds and the sensor round need "
                             "'recognition' (the ensemble that reads the gesture)")
+        if self.leap_eval and "recognition" not in self.stages:
+            raise UserError("field 'leap_eval': scoring Leap recordings needs the stage "
+                            "'recognition' (it trains the vision recognizer scored)")
         for name in ("agent", "responder"):
             try:  # a component checks its own choices (a selection rule, histories);
                 getattr(self, name).build(seed=self.seed)  # its message names the param
@@ -185,11 +195,14 @@ QUICK = {"seconds": 30.0, "league_rounds": 2000, "robot_rounds": 4}
 PAPER = {"seconds": 60.0, "emg.epochs": 15, "league_rounds": 5000, "robot_rounds": 6}
 FAIRPLAY = {"stages": ("fairplay",), "humans": "shared",
             "fairplay_agents": tuple(AGENTS.names())}
-PRESETS = {"quick": QUICK, "paper": PAPER, "fairplay": FAIRPLAY}
+ROSHAMBO = {"emg_dataset": "roshambo", "stages": ()}
+PRESETS = {"quick": QUICK, "paper": PAPER, "fairplay": FAIRPLAY, "roshambo": ROSHAMBO}
 PRESET_HELP = {"quick": "30 s per gesture, 4 robot rounds: well under a minute",
                "paper": "60 s per gesture, a 15-epoch DCNN, a 5000-round league: minutes",
                "fairplay": "fair play alone: every agent against the league, the modelling "
-                           "adversary and the shared recorded people (--humans FILE)"}
+                           "adversary and the shared recorded people (--humans FILE)",
+               "roshambo": "the sEMG protocols on real Myo data alone (Roshambo in "
+                           "HRI_DATA_DIR or --data-dir): emg and emg_baseline, minutes"}
 
 
 # -- what the specs build --------------------------------------------------------------
@@ -201,6 +214,20 @@ def kalman(config: RPSMatchConfig) -> KalmanSettings:
 def emg_model(config: RPSMatchConfig) -> Any:
     """An unfitted EMG classifier from the `emg` spec (the Roshambo tables train it alone)."""
     return config.emg.build(seed=config.seed)
+
+
+SHORT_KEYS = {"emg-cnn": "dcnn", "emg-td-lda": "lda"}
+"""A recognizer's key in metric names (any other recognizer is named by its registry name)."""
+
+
+def model_keys(config: RPSMatchConfig) -> dict[str, Component]:
+    """The sEMG models under their metric keys, `emg` first: `{"dcnn": config.emg, "lda":
+    config.emg_baseline}` by default. Metric names say which model, not which field, so
+    `--set emg=other-model` reports `other-model.accuracy`, never a `dcnn` it is not;
+    when both fields name the same recognizer the baseline's key is `baseline`."""
+    emg = SHORT_KEYS.get(config.emg.name, config.emg.name)
+    base = SHORT_KEYS.get(config.emg_baseline.name, config.emg_baseline.name)
+    return {emg: config.emg, ("baseline" if base == emg else base): config.emg_baseline}
 
 
 def fusion_model(config: RPSMatchConfig) -> Any:

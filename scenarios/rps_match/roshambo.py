@@ -1,30 +1,54 @@
-"""The DCNN on real Myo recordings (Roshambo): leave-one-subject-out and interference.
+"""sEMG classifiers on real Myo recordings (Roshambo), as a new Myo user meets them.
 
 Windows are the same 100 samples every 50 as for the synthetic data. A window is kept
 only when all its samples carry the same gesture label: windows touching `none` (the
 rest between gestures) or a transition are dropped — the game has three classes and the
 paper's subjects hold a gesture, they do not rest. `scissor` is renamed `scissors`.
 
-`make_dcnn` makes the config's unfitted `emg` component (default `emg-cnn`).
+Every protocol takes the models as unfitted factories (the config's `emg` and
+`emg_baseline` components) and stays model-agnostic: a model gets `[n, 8, 100]` windows
+(what makes it an sEMG classifier: `roshambo_stage.check_emg_classifier`), and two
+optional methods are called only when the model has them (and `fit` gets `groups=`, each
+window's person — or person × session where `adapt` will see one session — when it
+takes them):
 
-Interference: train on sessions 1–2 of every subject, test on session 3; the armband
-rotated by one electrode is channels rolled by one. There is no Leap here, so the
-recording's annotation plays the vision label in Algorithm 1; the first half of session
-3 streams through the updating module, the second half measures.
+- `adapt(X)`: unsupervised adaptation to a new person's *unlabelled* windows (e.g. AdaBN
+  statistics). Leave-one-subject-out adapts to all the held-out person's windows (they
+  are unlabelled, as a new user's stream is; column `<model>.not_adapted` is the model
+  before); calibration adapts to the calibration session; interference to the streamed
+  half (`roshambo_interference`).
+- `calibrate(X, y)`: supervised adaptation of a fitted model from a few labelled windows.
+  A model without it is **refitted on its training windows ∪ the calibration windows**
+  (the fallback any classifier supports; with a handful of windows among a thousand it
+  changes little, which is the honest figure for such a model).
+
+Protocols, per held-out subject (one fit on the other subjects serves both):
+leave-one-subject-out on all the person's windows; calibration with their first session
+— all of it, and, for the curve, 1, 2, 5 and 10 windows per gesture drawn from it — and
+testing on their other sessions.
 """
 
 from __future__ import annotations
 
+import copy
+import inspect
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from sklearn.model_selection import LeaveOneGroupOut
+from sklearn.base import clone
 
 from recognizers.rps_windows import frame_windows
-from recognizers.updating import UpdatingModule
 from sensors.roshambo import RoshamboSession
+
+CURVE_WINDOWS = (1, 2, 5, 10)
+"""Calibration windows per gesture of the curve (beside 0 and the whole first session)."""
+WHOLE = -1
+"""The curve's key for the whole first session (its length varies from person to person)."""
+
+Factory = Callable[[], Any]
+"""Makes a new, unfitted classifier (the config's component, seeded)."""
 
 
 @dataclass
@@ -35,9 +59,14 @@ class EmgWindows:
     session: np.ndarray
     position: np.ndarray  # 0..1 within the session
 
+    def take(self, mask: np.ndarray) -> EmgWindows:
+        return EmgWindows(self.emg[mask], self.y[mask], self.subject[mask],
+                          self.session[mask], self.position[mask])
+
 
 def session_windows(sessions: list[RoshamboSession], size: int = 100,
                     step: int = 50) -> EmgWindows:
+    """Every session's pure gesture windows, with subject, session and position."""
     parts = []
     for s in sessions:
         emg = frame_windows(s.emg.astype(np.float32), size, step)
@@ -47,42 +76,111 @@ def session_windows(sessions: list[RoshamboSession], size: int = 100,
         n = int(pure.sum())
         parts.append((np.transpose(emg[pure], (0, 2, 1)), y, np.full(n, s.subject),
                       np.full(n, s.session), np.flatnonzero(pure) / max(len(emg) - 1, 1)))
-    return EmgWindows(*(np.concatenate([p[i] for p in parts]) for i in range(5)))
+    return joined([EmgWindows(*p) for p in parts])
 
 
-def loso_table(data: EmgWindows, make_dcnn: Callable[[], Any],
-               tick: Callable[[], None] = lambda: None) -> list[dict]:
-    rows = []
-    for train, test in LeaveOneGroupOut().split(data.emg, data.y, data.subject):
-        dcnn = make_dcnn().fit(data.emg[train], data.y[train])
-        acc = float(np.mean(dcnn.predict(data.emg[test]) == data.y[test]))
-        rows.append({"held_out_subject": int(data.subject[test][0]),
-                     "train_windows": len(train), "test_windows": len(test),
-                     "accuracy": round(acc, 4)})
+def joined(parts: list[EmgWindows]) -> EmgWindows:
+    return EmgWindows(*(np.concatenate([getattr(p, f) for p in parts])
+                        for f in ("emg", "y", "subject", "session", "position")))
+
+
+def fitted(model: Any, data: EmgWindows, per_session: bool = False) -> Any:
+    """`model` fitted on `data`; a `fit` that takes `groups` gets each window's person
+    (or person × session), e.g. to normalise each by its own statistics — as `adapt`
+    later gives it a new person's (or session's) windows."""
+    if "groups" in inspect.signature(model.fit).parameters:
+        groups = data.subject * 1000 + data.session if per_session else data.subject
+        return model.fit(data.emg, data.y, groups=groups)
+    return model.fit(data.emg, data.y)
+
+
+def accuracy(model: Any, data: EmgWindows) -> float:
+    return round(float(np.mean(model.predict(data.emg) == data.y)), 4)
+
+
+def adapted(model: Any, unlabelled: np.ndarray) -> Any:
+    """A copy adapted to a person's unlabelled windows, or the model itself without
+    `adapt`."""
+    if not callable(getattr(model, "adapt", None)):
+        return model
+    return copy.deepcopy(model).adapt(unlabelled)
+
+
+def calibrated(model: Any, calibration: EmgWindows, train: EmgWindows) -> Any:
+    """`model` (fitted on `train`, left untouched) calibrated to a new person: its own
+    `calibrate`, else a clone refitted on training ∪ calibration windows."""
+    if callable(getattr(model, "calibrate", None)):
+        return copy.deepcopy(model).calibrate(calibration.emg, calibration.y)
+    return fitted(clone(model), joined([train, calibration]))
+
+
+def per_gesture(y: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarray:
+    """Indices of `k` windows of every gesture (all of a gesture's when it has fewer)."""
+    picks = [rng.permutation(np.flatnonzero(y == g))[:k] for g in np.unique(y)]
+    return np.sort(np.concatenate(picks))
+
+
+def _calibration_scores(model: Any, train: EmgWindows, first: EmgWindows,
+                        later: EmgWindows, draws: dict[int, np.ndarray]) -> dict[int, float]:
+    """Accuracy on `later` after calibrating with each draw of `first` (0: none)."""
+    base = adapted(model, first.emg)
+    scores = {0: accuracy(base, later)}
+    for k, idx in draws.items():
+        scores[k] = accuracy(calibrated(base, first.take(idx), train), later)
+    return scores
+
+
+def person_protocols(data: EmgWindows, models: dict[str, Factory], rng: np.random.Generator,
+                     tick: Callable[[], None] = lambda: None
+                     ) -> tuple[list[dict], list[dict], dict[str, dict[int, list[float]]]]:
+    """Leave-one-subject-out and calibration for every model, one fit per held-out person.
+
+    Returns the LOSO rows, the calibration rows (one per person with two sessions or
+    more) and, per model, the
+    accuracy of every person at each number of calibration windows per gesture (0: none;
+    the whole first session under `WHOLE`)."""
+    loso, calibration = [], []
+    curve: dict[str, dict[int, list[float]]] = {key: {} for key in models}
+    for subject in np.unique(data.subject):
+        person = data.subject == subject
+        train, test = data.take(~person), data.take(person)
+        in_first = test.session == test.session.min()
+        first, later = test.take(in_first), test.take(~in_first)
+        shortest = min(np.sum(first.y == g) for g in np.unique(first.y))
+        draws = {k: per_gesture(first.y, k, rng) for k in CURVE_WINDOWS if k < shortest}
+        draws[WHOLE] = np.arange(len(first.y))
+        row = {"held_out_subject": int(subject), "train_windows": len(train.y),
+               "test_windows": len(test.y)}
+        cal = {"held_out_subject": int(subject), "calibration_windows": len(first.y),
+               "per_gesture": round(len(first.y) / len(np.unique(first.y)), 1),
+               "test_windows": len(later.y)}
+        for key, make in models.items():
+            model = fitted(make(), train)
+            row[key] = accuracy(adapted(model, test.emg), test)
+            if callable(getattr(model, "adapt", None)):
+                row[f"{key}.not_adapted"] = accuracy(model, test)
+            if len(later.y):  # a person with one session cannot be calibrated and tested
+                scores = _calibration_scores(model, train, first, later, draws)
+                cal[f"{key}.uncalibrated"], cal[f"{key}.calibrated"] = (scores[0],
+                                                                        scores[WHOLE])
+                for k, value in scores.items():
+                    curve[key].setdefault(k, []).append(value)
+        loso.append(row)
+        if len(later.y):
+            calibration.append(cal)
         tick()
-    return rows
+    return loso, calibration, curve
 
 
-def interference_row(data: EmgWindows, make_dcnn: Callable[[], Any], eta: int, mode: str,
-                     finetune_epochs: int, rng: np.random.Generator) -> dict:
-    train = data.session < 3
-    test = ~train
-    dcnn = make_dcnn().fit(data.emg[train], data.y[train])
-    rolled = np.roll(data.emg, 1, axis=1)
-    stream = test & (data.position < 0.5)
-    later = test & (data.position >= 0.5)
-    module = UpdatingModule(dcnn, data.emg[train], data.y[train], eta=eta, mode=mode,
-                            finetune_epochs=finetune_epochs)
-    order = rng.permutation(np.flatnonzero(stream))
-    for start in range(0, len(order), 10):
-        idx = order[start:start + 10]
-        module.observe_labels(rolled[idx], data.y[idx])
-    return {
-        "interference": "armband rotated by one electrode",
-        "dcnn.clean": round(float(np.mean(dcnn.predict(data.emg[later]) == data.y[later])), 4),
-        "dcnn.interfered": round(float(np.mean(dcnn.predict(rolled[later]) == data.y[later])),
-                                 4),
-        "dcnn.updated": round(float(np.mean(module.dcnn.predict(rolled[later])
-                                            == data.y[later])), 4),
-        "kept_windows": module.kept, "retrains": module.retrains,
-    }
+def curve_rows(curve: dict[str, dict[int, list[float]]], calibration: list[dict]
+               ) -> list[dict]:
+    """One row per number of calibration windows per gesture, each model's mean over the
+    people; the whole session is its mean length (a count only some people's sessions
+    allow is left out)."""
+    keys = list(curve)
+    people = len(calibration)
+    whole = np.mean([r["per_gesture"] for r in calibration])
+    counts = sorted(k for k, v in curve[keys[0]].items() if len(v) == people and k != WHOLE)
+    return [{"windows_per_gesture": round(float(whole), 1) if k == WHOLE else k,
+             **{key: round(float(np.mean(curve[key][k])), 4) for key in keys}}
+            for k in (*counts, WHOLE)]

@@ -12,11 +12,15 @@ The config (`RPSMatchConfig`) and what its component specs build are in `config`
 5. fair play: the config's `agent` (and `fairplay_agents`) against seven synthetic
    opponents, the modelling adversary and the recorded people of `humans`
    (`fairplay_stage`);
-6. with `emg_dataset = "roshambo"`: the `emg` component on real Myo data (LOSO,
-   interference);
+6. with `emg_dataset = "roshambo"`: the `emg` and `emg_baseline` components on real
+   Myo data (leave-one-subject-out, a new person's calibration, interference and the
+   updating module; `roshambo_stage`);
 7. the robot: the uHand plays test subjects — the `agent` committing first, or with
    `robot_play = "answer"` the `responder` answering the recognised gesture — (frames);
    with `leap_source`/`myo_source`, one more round from the person's sensors.
+
+With `leap_eval`, the vision recognizer trained in stage 1 also scores a folder of the
+researcher's own labelled Leap recordings (`leap_eval`; the folder is read first).
 
 `stages` picks which of 1–3 (recognition), 4 (rl), 5 (fairplay) and 7 (robot) run.
 """
@@ -29,21 +33,24 @@ import numpy as np
 import torch
 from threadpoolctl import threadpool_limits
 
+from common.errors import UserError
 from common.settings import data_dir
 from executors import Execution
 from scenarios.events import Events, Figure
 from scenarios.result import Result
+from scenarios.rps_match.baseline import baseline_row, baseline_update
 from scenarios.rps_match.config import (
     ALIASES,
     PRESET_HELP,
     PRESETS,
     RPSMatchConfig,
-    emg_model,
     fusion_model,
     kalman,
+    model_keys,
     table3_responders,
 )
 from scenarios.rps_match.fairplay_stage import fair_play, recorded_people
+from scenarios.rps_match.leap_eval import leap_eval_stage, read_leap_eval
 from scenarios.rps_match.player import RobotPlayer
 from scenarios.rps_match.recognition import (
     UpdateSettings,
@@ -57,6 +64,12 @@ from scenarios.rps_match.recognition import (
 )
 from scenarios.rps_match.rl import OUTCOMES, outcome_values, q_table_rows
 from scenarios.rps_match.robot_rounds import robot_rounds, sensor_round
+from scenarios.rps_match.roshambo import EmgWindows, session_windows
+from scenarios.rps_match.roshambo_stage import (
+    check_emg_classifier,
+    roshambo_stage,
+    roshambo_steps,
+)
 from scenarios.spec import Scenario
 from sensors.roshambo import read_roshambo
 
@@ -90,6 +103,23 @@ def _ratio_key(ratio: str) -> str:
     return "-".join(f"{float(p):g}" for p in ratio.split(":"))
 
 
+def _table1(config: RPSMatchConfig, train: Windows, test: Windows, events: Events,
+            result: Result) -> tuple[Any, Any]:
+    """Table 1 (ensemble, vision and emg members) and the `emg_baseline` beside them;
+    returns the fitted ensemble and baseline."""
+    rows, ensemble = table1(fusion_model(config), train, test)
+    (emg, _), (base, baseline) = model_keys(config).items()
+    row, fitted = baseline_row(baseline, config.seed, ensemble, train, test)
+    rows.append(row)
+    result.tables["table1"] = rows
+    events.table("table1", rows)
+    for row, key in zip(rows, ("ensemble", "knn", emg, base), strict=True):
+        result.metrics[f"{key}.accuracy"] = row["accuracy"]
+    if hasattr(ensemble.emg_, "module_"):  # a torch member: keep its weights
+        result.models[emg] = ensemble.emg_.module_.state_dict()
+    return ensemble, fitted
+
+
 def _recognition(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
                  result: Result, tick) -> tuple[Any, Windows]:
     n_people = config.train_subjects + config.test_subjects
@@ -100,13 +130,9 @@ def _recognition(config: RPSMatchConfig, events: Events, rng: np.random.Generato
     data = subject_data(config, rng, tick)
     is_train = data.subject <= config.train_subjects
     train, test = data.take(is_train), data.take(~is_train)
-    rows, ensemble = table1(fusion_model(config), train, test)
-    result.tables["table1"] = rows
-    events.table("table1", rows)
-    for row, key in zip(rows, ("ensemble", "knn", "dcnn"), strict=True):
-        result.metrics[f"{key}.accuracy"] = row["accuracy"]
-    if hasattr(ensemble.emg_, "module_"):  # a torch member: keep its weights
-        result.models["dcnn"] = ensemble.emg_.module_.state_dict()
+    ensemble, baseline = _table1(config, train, test, events, result)
+    emg, base = model_keys(config)
+    base_rng = np.random.default_rng([config.seed, 2])  # the baseline's: others' draws stay
     tick()
 
     settings = UpdateSettings(config.eta, config.update_mode, config.finetune_epochs)
@@ -116,11 +142,13 @@ def _recognition(config: RPSMatchConfig, events: Events, rng: np.random.Generato
         events.check_cancelled()
         row, module, later = update_experiment(name, ensemble, train, test, disturbed,
                                                settings, rng)
+        row.update(baseline_update(base, baseline, ensemble, train, test, disturbed,
+                                   settings, base_rng))
         interference_rows.append(row)
         events.table("interference", interference_rows)
         if name.startswith("armband"):
-            result.metrics["dcnn.accuracy.interfered"] = row["dcnn.interfered"]
-            result.metrics["dcnn.accuracy.updated"] = row["dcnn.updated"]
+            result.metrics[f"{emg}.accuracy.interfered"] = row["dcnn.interfered"]
+            result.metrics[f"{emg}.accuracy.updated"] = row["dcnn.updated"]
             result.tables["table2"] = table2(row, module, later)
             events.table("table2", result.tables["table2"])
         tick()
@@ -190,25 +218,23 @@ def _reinforcement(config: RPSMatchConfig, events: Events, rng: np.random.Genera
     tick()
 
 
-def _roshambo(config: RPSMatchConfig, events: Events, rng: np.random.Generator,
-              result: Result, tick) -> None:
-    from scenarios.rps_match.roshambo import interference_row, loso_table, session_windows
-
-    data = session_windows(read_roshambo(data_dir(config.data_dir)))
-    events.log(f"roshambo: {len(data.y)} pure gesture windows from "
-               f"{len(np.unique(data.subject))} subjects")
-    rows = loso_table(data, lambda: emg_model(config), tick)
-    result.tables["roshambo_loso"] = rows
-    events.table("roshambo_loso", rows)
-    result.metrics["roshambo.dcnn.loso_accuracy"] = float(np.mean([r["accuracy"]
-                                                                   for r in rows]))
-    row = interference_row(data, lambda: emg_model(config), config.eta, config.update_mode,
-                           config.finetune_epochs, rng)
-    result.tables["roshambo_interference"] = [row]
-    events.table("roshambo_interference", [row])
-    result.metrics["roshambo.dcnn.accuracy.interfered"] = row["dcnn.interfered"]
-    result.metrics["roshambo.dcnn.accuracy.updated"] = row["dcnn.updated"]
-    tick()
+def _roshambo_data(config: RPSMatchConfig) -> EmgWindows | None:
+    """With `emg_dataset = "roshambo"`, its windows; the sEMG models that will train are
+    checked too — all before any work (a missing folder or a recognizer that is no sEMG
+    classifier is one line, exit 2)."""
+    roshambo = config.emg_dataset == "roshambo"
+    if roshambo:
+        check_emg_classifier(config.emg, "emg", config.seed)
+    if roshambo or "recognition" in config.stages:  # Table 1 scores the baseline too
+        check_emg_classifier(config.emg_baseline, "emg_baseline", config.seed)
+    if not roshambo:
+        return None
+    folder = data_dir(config.data_dir)
+    data = session_windows(read_roshambo(folder))
+    if len(np.unique(data.subject)) < 2:
+        raise UserError(f"{folder}: Roshambo recordings of {len(np.unique(data.subject))} "
+                        "person; leave-one-subject-out needs two or more")
+    return data
 
 
 def run(config: RPSMatchConfig, events: Events,
@@ -224,15 +250,16 @@ def _run(config: RPSMatchConfig, events: Events, execution: Execution) -> Result
     rng = np.random.default_rng(config.seed)
     result = Result("rps-match", config)
     games, note = recorded_people(config)  # a bad file fails here, before any work
+    evalset = read_leap_eval(config.leap_eval)  # so does a bad leap_eval folder
     if note:
         events.log(note)
     stages = set(config.stages)
     total = ((config.train_subjects + config.test_subjects + 5) * ("recognition" in stages)
              + (len(config.rl_epochs) + 1) * ("rl" in stages) + ("fairplay" in stages)
              + ("robot" in stages))
-    if config.emg_dataset == "roshambo":
-        data_dir(config.data_dir)  # fail early, before minutes of work
-        total += 6
+    roshambo = _roshambo_data(config)  # a missing folder or bad model fails here too
+    if roshambo is not None:
+        total += roshambo_steps(roshambo)
     done = [0]
 
     def tick() -> None:
@@ -242,13 +269,14 @@ def _run(config: RPSMatchConfig, events: Events, execution: Execution) -> Result
 
     if "recognition" in stages:
         ensemble, test = _recognition(config, events, rng, result, tick)
+        leap_eval_stage(evalset, ensemble, config, events, result)
     if "rl" in stages:
         _reinforcement(config, events, rng, result, tick)
     if "fairplay" in stages:
         fair_play(config, events, result, execution, games, (done[0], total))
         tick()
-    if config.emg_dataset == "roshambo":
-        _roshambo(config, events, rng, result, tick)
+    if roshambo is not None:
+        roshambo_stage(config, roshambo, events, rng, result, tick)
     player = RobotPlayer(config)
     if "robot" in stages:
         robot_rounds(config, events, rng, result, ensemble, test, player)

@@ -220,7 +220,7 @@ def test_component_parameters_pass_through_to_the_config(probe, flags, tmp_path,
     assert main(["--json", "run", "probe", "--runs-dir", str(tmp_path), *flags]) == 0
     results = json.loads((only_run_dir(tmp_path) / "results.json").read_text())
     assert results["config"]["classifier"] == {"name": "angle-knn", "n_neighbors": 7,
-                                               "impute_missing": False}
+                                               "impute_missing": False, "missing": "mean"}
 
 
 def test_parse_overrides_keeps_dots_and_turns_dashes_into_underscores():
@@ -262,6 +262,7 @@ performer_folds = 0
 rounds = 20
 eval_repeats = 1
 episodes = 0
+vocabulary = 20
 
 [embedder]
 max_epochs = 2

@@ -42,7 +42,8 @@ def test_the_classifier_is_a_registered_component():
     assert config.classifier.build(seed=0).n_neighbors == 3
     assert list(config.classifiers()) == ["angle-knn", "nearest-mean", "1nn"]
     assert config_to_dict(config)["classifier"] == {"name": "angle-knn", "n_neighbors": 3,
-                                                   "impute_missing": False}
+                                                   "impute_missing": False,
+                                                   "missing": "mean"}
     # one named in both is scored once, with the run's parameters
     same = SCENARIO.make_config(overrides={"classifier": "1nn"})
     assert list(same.classifiers()) == ["1nn", "nearest-mean"]

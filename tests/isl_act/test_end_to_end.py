@@ -126,7 +126,7 @@ def test_a_registered_classifier_by_name(isl_cache):
     meta = json.loads(result.files["model/isl_model.json"])
     assert meta["classifier"] == "angle-knn" and meta["classifier_params"]["n_neighbors"] == 1
     assert meta["config"]["classifier"] == {"name": "angle-knn", "n_neighbors": 1,
-                                            "impute_missing": False}
+                                            "impute_missing": False, "missing": "mean"}
 
 
 def test_one_gesture_under_two_lights_is_one_class(quick, quick_model):

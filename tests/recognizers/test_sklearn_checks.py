@@ -37,6 +37,7 @@ import recognizers
 TINY_EMG = {"n_channels": 1, "width": 4, "epochs": 3, "scale": 1.0}
 CHECK_PARAMS: dict[str, dict[str, Any]] = {
     "emg-cnn": TINY_EMG,
+    "emg-td-lda": {"n_channels": 1},  # a tabular column is one channel of one sample
     "triplet-cnn": {"width": 2, "embedding_dim": 8, "max_epochs": 2},
 }
 """Registered name → parameters of the instance the checks run on (default: `cls()`)."""

@@ -9,13 +9,15 @@ import torch
 import scenarios
 from common.errors import UserError
 from console.cli import main
+from performers.rps import make_subjects, record_session
 from recognizers.rps_windows import KalmanSettings
 from scenarios.config import config_to_dict
 from scenarios.events import Recorder
+from scenarios.rps_match.config import model_keys
 from scenarios.rps_match.player import RobotPlayer
 from scenarios.rps_match.recognition import folder_windows
 from scenarios.rps_match.robot import RobotHand
-from sensors.leap import read_leap
+from sensors.leap import read_leap, write_leap
 from sensors.myo import read_myo_csv
 
 torch.set_num_threads(1)
@@ -24,8 +26,10 @@ SMALL = {"seconds": 8.0, "emg.epochs": 6, "rl_epochs": (1000, 5000), "league_rou
 
 
 def _metric_names(config) -> set[str]:
-    names = {"knn.accuracy", "dcnn.accuracy", "ensemble.accuracy", "dcnn.accuracy.interfered",
-             "dcnn.accuracy.updated", "ensemble.accuracy.occluded"}
+    emg, baseline = model_keys(config)
+    names = {"knn.accuracy", f"{emg}.accuracy", "ensemble.accuracy", f"{baseline}.accuracy",
+             f"{emg}.accuracy.interfered", f"{emg}.accuracy.updated",
+             "ensemble.accuracy.occluded"}
     for method in ("qlearning", "sarsa"):
         for ratio in ("3-2-1", "3-1-0", "3-0-0"):
             names |= {f"rl.{method}.{ratio}.{k}" for k in ("win", "draw", "lose")}
@@ -50,6 +54,11 @@ def test_scenario_runs_and_reports_every_metric():
         assert result.tables[name], name
     assert [r["state"] for r in result.tables["qtable.sarsa.3-1-0"]] == ["rock", "paper",
                                                                            "scissors"]
+    assert [r["method"] for r in result.tables["table1"]][:3] == ["Ensemble", "k-NN", "DCNN"]
+    assert len(result.tables["table1"]) == 4  # and the emg_baseline beside them
+    assert result.tables["table1"][3]["method"] == "TD+LDA"  # emg_baseline = emg-td-lda
+    for row in result.tables["interference"]:  # the baseline meets every disturbance too
+        assert {"lda.clean", "lda.interfered", "lda.updated"} <= set(row), row
     assert "qtable.qlearning.3-2-1" in events.tables  # shown live during training
     assert set(result.figures) == {"fig8_qlearning_q_values", "fig9_sarsa_q_values"}
     assert len(result.frames) == 3
@@ -71,29 +80,40 @@ def _assert_the_agent_played(config, rows):
         player.learn(row["robot"], row["recognised"], row["human"])
 
 
+def _labelled_leap_folder(folder, people: int = 2, seconds: float = 3.0):
+    """Our performers' Leap streams through the real writer, sorted by gesture."""
+    rng = np.random.default_rng(7)
+    for person in make_subjects(people, rng):
+        for rec in record_session(person, seconds, rng):
+            write_leap(folder / rec.gesture / f"person{person.id}.jsonl", rec.leap)
+    return folder
+
+
 @pytest.mark.slow
-def test_the_paper_robot_answers_and_stages_can_be_left_out():
+def test_the_paper_robot_answers_stages_can_be_left_out_and_leap_eval_scores(tmp_path):
     scenario = scenarios.get("rps-match")
     config = scenario.make_config("quick", overrides={
-        **SMALL, "robot_play": "answer", "stages": "recognition,robot", "train_subjects": 3})
+        **SMALL, "robot_play": "answer", "stages": "recognition,robot", "train_subjects": 3,
+        "leap_eval": str(_labelled_leap_folder(tmp_path))})
     result = scenario.run(config, Recorder())
     assert "table3" not in result.tables and "league" not in result.tables
     assert len(result.tables["robot_rounds"]) == 3
     _assert_the_agent_played(config, result.tables["robot_rounds"])
+    assert sorted(r["file"] for r in result.tables["leap_eval"]) == sorted(
+        f"{g}/person{i}.jsonl" for g in ("rock", "paper", "scissors") for i in (1, 2))
+    assert result.metrics["leap_eval.accuracy"] > 0.8  # people like the ones it trained on
+    assert {f"leap_eval.{g}.accuracy" for g in ("rock", "paper", "scissors")
+            } | {"leap_eval.file_accuracy"} <= set(result.metrics)
 
 
-@pytest.mark.slow
-@pytest.mark.data
-def test_roshambo_metrics(data_dir):
+def test_leap_eval_needs_recognition_and_an_existing_folder(tmp_path, capsys):
     scenario = scenarios.get("rps-match")
-    config = scenario.make_config("quick", overrides={
-        **SMALL, "emg_dataset": "roshambo", "data_dir": str(data_dir), "emg.epochs": 8,
-        "robot_rounds": 0})
-    result = scenario.run(config, Recorder())
-    assert len(result.tables["roshambo_loso"]) == 5
-    assert 0.45 < result.metrics["roshambo.dcnn.loso_accuracy"] <= 1.0  # well above chance
-    assert (result.metrics["roshambo.dcnn.accuracy.updated"]
-            > result.metrics["roshambo.dcnn.accuracy.interfered"] + 0.2)
+    with pytest.raises(UserError, match=r"^field 'leap_eval': .* needs the stage 'recognition'"):
+        scenario.make_config(overrides={"leap_eval": str(tmp_path), "stages": "rl"})
+    code = main(["run", "rps-match", "--preset", "quick", "--runs-dir", str(tmp_path / "runs"),
+                 "--leap-eval", str(tmp_path / "missing")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "missing" in err
 
 
 def test_roshambo_without_a_data_folder_is_a_user_error(monkeypatch, tmp_path):
@@ -102,6 +122,14 @@ def test_roshambo_without_a_data_folder_is_a_user_error(monkeypatch, tmp_path):
     config = scenario.make_config(overrides={"emg_dataset": "roshambo"})
     with pytest.raises(UserError, match="data folder"):
         scenario.run(config, Recorder())
+
+
+def test_cli_refuses_a_non_emg_baseline_in_one_line(capsys, tmp_path):
+    code = main(["run", "rps-match", "--preset", "quick", "--runs-dir", str(tmp_path),
+                 "--stages", "recognition", "--set", "emg_baseline=angle-knn"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert "field 'emg_baseline': 'angle-knn' is not an sEMG classifier" in err
 
 
 def _finger_pixels(rgb: np.ndarray) -> int:

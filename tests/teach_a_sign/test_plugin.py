@@ -14,7 +14,8 @@ import pytest
 
 PLUGINS = Path(__file__).resolve().parents[1] / "recognizers" / "plugins"
 SMALL = ["--set", "folds=2", "--set", "strict_folds=0", "--set", "performer_folds=0",
-         "--set", "rounds=50", "--set", "eval_repeats=1", "--set", "episodes=1"]
+         "--set", "rounds=50", "--set", "eval_repeats=1", "--set", "episodes=1",
+         "--set", "vocabulary=30"]  # strict-unseen still runs, on a small vocabulary
 
 
 def _hri(*args: str, runs: Path) -> subprocess.CompletedProcess:
