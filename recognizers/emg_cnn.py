@@ -37,7 +37,6 @@ from typing import ClassVar, Literal
 
 import numpy as np
 import torch
-from sklearn.base import BaseEstimator, ClassifierMixin
 from sklearn.utils import Tags
 from sklearn.utils.validation import check_is_fitted
 from torch import nn
@@ -46,7 +45,7 @@ from common.errors import UserError
 from common.params import check_ranges
 from common.ranges import AT_LEAST_ONE, NON_NEGATIVE, POSITIVE, Range
 from common.settings import cache_dir, data_dir
-from recognizers.emg_features import emg_example, validate_windows
+from recognizers.emg_features import EmgClassifier, emg_example, validate_windows
 from sensors.myo_pretraining import (
     CHANNELS,
     GESTURES,
@@ -112,7 +111,7 @@ def batches(n: int, size: int, order: torch.Tensor) -> list[torch.Tensor]:
     return list(torch.tensor_split(order, max(1, -(-n // size)))) if n else []
 
 
-class EmgCNN(ClassifierMixin, BaseEstimator):
+class EmgCNN(EmgClassifier):
     """DCNN on sEMG windows; `scale` maps int8 counts to about unit range (`normalise =
     "none"`; the other normalisations bring windows to unit range themselves).
 
@@ -328,11 +327,6 @@ class EmgCNN(ClassifierMixin, BaseEstimator):
         self.module_.eval()
         return self
 
-    @classmethod
-    def example_data(cls, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
-        """Three activation patterns over 8 channels as noisy 8×100 windows, flattened."""
-        return emg_example(seed)
-
     def predict_proba(self, X: np.ndarray) -> np.ndarray:
         check_is_fitted(self)
         X, _ = self._validate(X)
@@ -340,9 +334,6 @@ class EmgCNN(ClassifierMixin, BaseEstimator):
         with torch.no_grad():
             return torch.softmax(self.module_(self._windows(X)), dim=1).numpy()
 
-    def predict(self, X: np.ndarray) -> np.ndarray:
-        proba = self.predict_proba(X)  # checks fitted before classes_ is read
-        return self.classes_[np.argmax(proba, axis=1)]
 
 
 def pretrain_folder(setting: str) -> Path | None:

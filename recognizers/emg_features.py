@@ -98,7 +98,21 @@ class TDFeatures(TransformerMixin, BaseEstimator):
         return td_features(X.reshape(len(X), self.n_channels, -1), self.threshold)
 
 
-class EmgTdLda(ClassifierMixin, BaseEstimator):
+class EmgClassifier(ClassifierMixin, BaseEstimator):
+    """What every sEMG classifier here shares: the conformance checks' example windows, and
+    `predict` as the most probable class of `predict_proba`."""
+
+    @classmethod
+    def example_data(cls, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        """Three activation patterns over 8 channels as noisy 8×100 windows, flattened."""
+        return emg_example(seed)
+
+    def predict(self, X: np.ndarray) -> np.ndarray:
+        proba = self.predict_proba(X)  # checks fitted before classes_ is read
+        return self.classes_[np.argmax(proba, axis=1)]
+
+
+class EmgTdLda(EmgClassifier):
     """TD features → standardisation → LDA (a `Pipeline`, kept as `pipeline_`).
 
     `calibrate(X, y)` is how a linear baseline meets a new person: refit on its training
@@ -154,16 +168,7 @@ class EmgTdLda(ClassifierMixin, BaseEstimator):
                                               np.concatenate([self.train_y_, y]))
         return self
 
-    @classmethod
-    def example_data(cls, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
-        """Three activation patterns over 8 channels as noisy 8×100 windows, flattened."""
-        return emg_example(seed)
-
     def predict_proba(self, X: np.ndarray) -> np.ndarray:
         check_is_fitted(self)
         X, _ = validate_windows(self, X)
         return self.pipeline_.predict_proba(X)
-
-    def predict(self, X: np.ndarray) -> np.ndarray:
-        proba = self.predict_proba(X)
-        return self.classes_[np.argmax(proba, axis=1)]

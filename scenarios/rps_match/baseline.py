@@ -18,7 +18,8 @@ import numpy as np
 
 from recognizers.updating import UpdatingModule
 from scenarios.components import Component
-from scenarios.rps_match.recognition import UpdateSettings, Windows
+from scenarios.rps_match.config import UpdateSettings
+from scenarios.rps_match.recognition import Windows
 
 LABELS = {"emg-td-lda": "TD+LDA"}
 """Table 1's row label of a baseline (another recognizer: its registered name)."""

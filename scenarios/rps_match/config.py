@@ -205,6 +205,21 @@ PRESET_HELP = {"quick": "30 s per gesture, 4 robot rounds: well under a minute",
                            "HRI_DATA_DIR or --data-dir): emg and emg_baseline, minutes"}
 
 
+@dataclass(frozen=True)
+class UpdateSettings:
+    """Algorithm 1's settings in a run (the config's `eta`, `update_mode`,
+    `finetune_epochs`); the disturbed stream reaches the module `batch` windows at a time."""
+
+    eta: int = 20
+    mode: str = "finetune"
+    finetune_epochs: int = 15
+    batch: int = 10
+
+
+def update_settings(config: RPSMatchConfig) -> UpdateSettings:
+    return UpdateSettings(config.eta, config.update_mode, config.finetune_epochs)
+
+
 # -- what the specs build --------------------------------------------------------------
 
 def kalman(config: RPSMatchConfig) -> KalmanSettings:

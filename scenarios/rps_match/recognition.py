@@ -29,7 +29,7 @@ from performers.rps import (
 )
 from recognizers.rps_windows import KalmanSettings, fused_windows, roll_channels, split_fused
 from recognizers.updating import UpdatingModule
-from scenarios.rps_match.config import RPSMatchConfig, kalman
+from scenarios.rps_match.config import RPSMatchConfig, UpdateSettings, kalman
 from sensors.leap import read_leap
 from sensors.myo import read_myo_csv
 
@@ -146,14 +146,6 @@ def scale_channels(X: np.ndarray, gains: np.ndarray, size: int = 100) -> np.ndar
     angles, emg = split_fused(X, size)
     emg = np.clip(np.round(emg * gains[None, :, None]), -128, 127)
     return np.concatenate([angles, emg.reshape(len(X), -1)], axis=1).astype(np.float32)
-
-
-@dataclass(frozen=True)
-class UpdateSettings:
-    eta: int = 40
-    mode: str = "finetune"
-    finetune_epochs: int = 15
-    batch: int = 10
 
 
 def update_experiment(name: str, ensemble: Any, train: Windows, clean: Windows,

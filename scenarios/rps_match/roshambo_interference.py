@@ -23,27 +23,17 @@ without `partial_fit` is updated with `update_mode = "scratch"` (refit on old âˆ
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from recognizers.updating import UpdatingModule
+from scenarios.rps_match.config import UpdateSettings
 from scenarios.rps_match.roshambo import EmgWindows, Factory, accuracy, adapted, fitted
 
 ROTATION = "armband rotated by one electrode"
 GAINS = "electrode gains changed"
 NEW_PERSON = "new person"
-
-
-@dataclass(frozen=True)
-class Updating:
-    """Algorithm 1's settings (the config's `eta`, `update_mode`, `finetune_epochs`)."""
-
-    eta: int = 20
-    mode: str = "finetune"
-    finetune_epochs: int = 15
-    batch: int = 10
 
 
 def rotate(data: EmgWindows) -> EmgWindows:
@@ -58,7 +48,7 @@ def scale(data: EmgWindows, gains: np.ndarray) -> EmgWindows:
     return EmgWindows(emg, data.y, data.subject, data.session, data.position)
 
 
-def _updated(model: Any, train: EmgWindows, stream: EmgWindows, settings: Updating,
+def _updated(model: Any, train: EmgWindows, stream: EmgWindows, settings: UpdateSettings,
              rng: np.random.Generator) -> UpdatingModule:
     """The updating module around `model`, fed `stream` in shuffled batches."""
     mode = settings.mode if callable(getattr(model, "partial_fit", None)) else "scratch"
@@ -72,7 +62,7 @@ def _updated(model: Any, train: EmgWindows, stream: EmgWindows, settings: Updati
 
 
 def _scores(model: Any, train: EmgWindows, clean: EmgWindows, stream: EmgWindows,
-            later: EmgWindows, settings: Updating, rng: np.random.Generator
+            later: EmgWindows, settings: UpdateSettings, rng: np.random.Generator
             ) -> dict[str, float]:
     """clean / interfered / (adapted) / updated accuracy of one fitted model: `clean` and
     `later` are measured, `stream` goes through the updating module."""
@@ -104,7 +94,7 @@ def _row(name: str, scores: dict[str, list[dict[str, float]]]) -> dict:
     return row
 
 
-def interference_rows(data: EmgWindows, models: dict[str, Factory], settings: Updating,
+def interference_rows(data: EmgWindows, models: dict[str, Factory], settings: UpdateSettings,
                       rng: np.random.Generator, tick: Callable[[], None] = lambda: None
                       ) -> list[dict]:
     """The rotation, gains and new-person rows (see the module docstring); needs two

@@ -19,9 +19,9 @@ from common.errors import UserError
 from scenarios.components import Component
 from scenarios.events import Events, Figure
 from scenarios.result import Result
-from scenarios.rps_match.config import RPSMatchConfig, model_keys
+from scenarios.rps_match.config import RPSMatchConfig, model_keys, update_settings
 from scenarios.rps_match.roshambo import EmgWindows, curve_rows, person_protocols
-from scenarios.rps_match.roshambo_interference import ROTATION, Updating, interference_rows
+from scenarios.rps_match.roshambo_interference import ROTATION, interference_rows
 
 
 def check_emg_classifier(component: Component, field: str, seed: int) -> None:
@@ -96,7 +96,7 @@ def roshambo_stage(config: RPSMatchConfig, data: EmgWindows, events: Events,
     if len(np.unique(data.session)) < 2:
         events.log("roshambo: one session only, so no interference protocol")
         return
-    settings = Updating(config.eta, config.update_mode, config.finetune_epochs)
+    settings = update_settings(config)
     rows = interference_rows(data, models, settings, rng, tick)
     _publish("roshambo_interference", rows, events, result)
     rotation = next(r for r in rows if r["interference"] == ROTATION)

@@ -48,12 +48,12 @@ from scenarios.rps_match.config import (
     kalman,
     model_keys,
     table3_responders,
+    update_settings,
 )
 from scenarios.rps_match.fairplay_stage import fair_play, recorded_people
 from scenarios.rps_match.leap_eval import leap_eval_stage, read_leap_eval
 from scenarios.rps_match.player import RobotPlayer
 from scenarios.rps_match.recognition import (
-    UpdateSettings,
     Windows,
     interferences,
     occlusion_table,
@@ -135,7 +135,7 @@ def _recognition(config: RPSMatchConfig, events: Events, rng: np.random.Generato
     base_rng = np.random.default_rng([config.seed, 2])  # the baseline's: others' draws stay
     tick()
 
-    settings = UpdateSettings(config.eta, config.update_mode, config.finetune_epochs)
+    settings = update_settings(config)
     interference_rows = []
     for name, disturbed in interferences(test, n_people, config.seconds, kalman(config),
                                          rng).items():

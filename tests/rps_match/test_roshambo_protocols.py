@@ -12,7 +12,7 @@ import scenarios
 from common.errors import UserError
 from recognizers.nearest_mean import NearestMeanClassifier
 from scenarios.events import Recorder
-from scenarios.rps_match.config import model_keys
+from scenarios.rps_match.config import UpdateSettings, model_keys
 from scenarios.rps_match.roshambo import (
     WHOLE,
     EmgWindows,
@@ -27,7 +27,6 @@ from scenarios.rps_match.roshambo_interference import (
     GAINS,
     NEW_PERSON,
     ROTATION,
-    Updating,
     interference_rows,
 )
 
@@ -148,7 +147,7 @@ def test_adapt_gets_unlabelled_windows_only_when_the_model_has_it():
 def test_interference_rows_for_every_model():
     data = people(noise=2.0)
     rows = interference_rows(data, {"nm": WindowMeans, "ad": Adapting},
-                             Updating(eta=5), np.random.default_rng(0))
+                             UpdateSettings(eta=5), np.random.default_rng(0))
     assert [r["interference"] for r in rows] == [ROTATION, GAINS, NEW_PERSON]
     rotation, _, newcomer = rows
     assert rotation["nm.clean"] > 0.9 and rotation["nm.interfered"] < 0.7
@@ -165,7 +164,7 @@ def test_a_person_with_one_session_is_scored_but_not_calibrated():
     assert [r["held_out_subject"] for r in loso] == [1, 2, 3]
     assert [r["held_out_subject"] for r in calibration] == [2, 3]
     assert all(len(v) == 2 for v in curve["own"].values())
-    rows = interference_rows(data, {"nm": WindowMeans}, Updating(eta=5),
+    rows = interference_rows(data, {"nm": WindowMeans}, UpdateSettings(eta=5),
                              np.random.default_rng(0))
     assert [r["interference"] for r in rows] == [ROTATION, GAINS, NEW_PERSON]
 
