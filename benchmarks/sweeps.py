@@ -5,9 +5,14 @@ preset's budget (synthetic glove data). Wall times are reported as speed-ups ove
 (target: 2 workers ≥ 1.7× on a 2-core machine), with a check that every executor gave
 the serial run's validation losses bit for bit; then the per-job overhead of each
 executor on trivial jobs (`operator.add`), once its workers are up, and its start-up
-time. Parallel runs are timed twice: from nothing (pool start, worker imports) and on
-warm workers; each fold's own CPU seconds are measured too, because on a crowded machine
-the wall time says more about the crowd than about the executor. Prints one JSON object.
+time. Every executor is timed twice, like with like: from nothing (serial: the first
+training of this process, which pays torch's first-optimizer import and kernel set-up;
+a pool: its start, the workers' imports and the same first-training costs in each) and
+warm (serial: the same folds again; a pool: a fresh one, prestarted with the modules a
+fold needs and each worker held for a second, outside the figure, so each has started).
+Each fold's own CPU seconds are measured too, because on a crowded machine the wall time
+says more about the crowd than about the executor.
+Prints one JSON object.
 Run: `python benchmarks/sweeps.py` (or `make bench`).
 Figures, not assertions; the conditions (load average, cores, CPU seconds) are measured
 and printed, because other work on the machine slows the parallel runs more than the
@@ -38,6 +43,8 @@ from executors import make_executor, map_jobs  # noqa: E402
 FOLDS = 4
 WORKERS = 2
 TRIVIAL_JOBS = 40
+#: what a fold job imports (and warms up) in a worker
+PRELOAD = ("scenarios.teach_a_sign.protocol", "recognizers.triplet_cnn")
 
 
 def fit_fold(config, X, y, X_val, y_val) -> tuple[np.ndarray, float]:
@@ -58,27 +65,33 @@ def fold_jobs() -> list[tuple]:
              demos.labels[f.val]) for f in folds]
 
 
-def warm_up(seconds: float) -> int:
-    """Import what a fold needs, then hold the worker so the next warm-up goes elsewhere."""
-    import scenarios.teach_a_sign.scenario  # noqa: F401
-
+def hold(seconds: float) -> int:
+    """Keep a worker busy, so the next hold goes to another one."""
     time.sleep(seconds)
     return os.getpid()
 
 
 def timed_folds(name: str, jobs: list[tuple]) -> tuple[dict, list[np.ndarray]]:
-    """Wall time from nothing to all folds done, of the folds alone on warm workers, and
-    the folds' CPU seconds."""
+    """The folds from nothing on a fresh executor (`total_s`: what a user waits for), then
+    on a warm one (`warm_s`: prestarted and every worker up before the clock starts); the
+    folds' CPU seconds are the warm run's."""
     t0 = time.perf_counter()
     with make_executor(name, workers=WORKERS) as executor:
-        map_jobs(executor, warm_up, [(1.0,)] * executor.workers)
+        cold = map_jobs(executor, fit_fold, jobs)
+    total = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    with make_executor(name, workers=WORKERS) as executor:
+        executor.prestart(PRELOAD)
+        map_jobs(executor, hold, [(1.0,)] * executor.workers)
         ready = time.perf_counter()
         done = map_jobs(executor, fit_fold, jobs)
         end = time.perf_counter()
     cpu = sum(c for _, c in done)
-    return {"total_s": end - t0, "warm_s": end - ready, "startup_s": ready - t0,
-            "cpu_per_fold_s": cpu / len(done), "cores_obtained": cpu / (end - ready)
-            }, [curve for curve, _ in done]
+    curves = [curve for curve, _ in done]
+    same = all(np.array_equal(a, b) for (a, _), b in zip(cold, curves, strict=True))
+    return {"total_s": total, "warm_s": end - ready, "startup_s": ready - t0,
+            "cpu_per_fold_s": cpu / len(done), "cores_obtained": cpu / (end - ready),
+            "cold_equals_warm": same}, curves
 
 
 def trivial_overhead(name: str) -> dict:
@@ -98,6 +111,7 @@ def main() -> None:
     serial, serial_curves = timed_folds("serial", jobs)
     out: dict = {"benchmark": "sweeps", "cores": os.cpu_count(), "workers": WORKERS,
                  "cells": f"{FOLDS} teach-a-sign quick-preset leave-one-class-out folds",
+                 "serial_total_s": round(serial["total_s"], 2),
                  "serial_s": round(serial["warm_s"], 2),
                  "serial_cpu_per_fold_s": round(serial["cpu_per_fold_s"], 2),
                  "serial_cores_obtained": round(serial["cores_obtained"], 2)}
@@ -107,15 +121,15 @@ def main() -> None:
             "total_s": round(times["total_s"], 2),
             "startup_and_warm_up_s": round(times["startup_s"], 2),
             "folds_on_warm_workers_s": round(times["warm_s"], 2),
-            "speedup_vs_serial": round(serial["warm_s"] / times["total_s"], 2),
+            "speedup_vs_serial": round(serial["total_s"] / times["total_s"], 2),
             "speedup_vs_serial_warm": round(serial["warm_s"] / times["warm_s"], 2),
             "cpu_per_fold_s": round(times["cpu_per_fold_s"], 2),
             "cores_obtained": round(times["cores_obtained"], 2),
             # what 2 free cores would give: 2 folds at a time, each at this CPU cost
             "projected_speedup_on_2_free_cores": round(
                 WORKERS * serial["cpu_per_fold_s"] / times["cpu_per_fold_s"], 2),
-            "identical_to_serial": all(np.array_equal(a, b) for a, b in
-                                       zip(serial_curves, curves, strict=True))}
+            "identical_to_serial": times["cold_equals_warm"] and all(
+                np.array_equal(a, b) for a, b in zip(serial_curves, curves, strict=True))}
     out["trivial_jobs"] = {name: trivial_overhead(name) for name in ("serial", "local", "dask")}
     out["conditions"] = conditions.report()
     print(json.dumps(out))

@@ -69,6 +69,12 @@ class Executor(ABC):
         """Stop jobs still running or queued (Ctrl-C, cancel, an error in the caller)."""
         return None
 
+    def prestart(self, modules: Sequence[str] = ()) -> None:
+        """Start the workers now, each importing `modules` (and calling their
+        `warm_up()`, `executors.jobs.preload`), so that start-up overlaps whatever the
+        submitter does before its first job. Returns at once; nothing to start here."""
+        return None
+
     def close(self) -> None:
         """Release workers; the executor may not be used afterwards."""
         return None
@@ -148,18 +154,23 @@ class Executor(ABC):
 
 def map_jobs(executor: Executor, fn: Callable[..., Any], arg_tuples: Sequence[tuple],
              events: Events | None = None, label: str = "job", progress_offset: float = 0.0,
-             progress_total: float | None = None) -> list[Any]:
+             progress_total: float | None = None,
+             labels: Sequence[str] | None = None) -> list[Any]:
     """`[fn(*args) for args in arg_tuples]`, run on `executor`, results in input order.
 
     For a scenario's own protocol (e.g. one job per leave-one-class-out fold). Progress
     is the sum of the jobs' own fractions, reported as `progress_offset + sum` of
     `progress_total` (default: the number of jobs), so it can be one stage of a longer
     run; `events.cancel()` stops the jobs and raises `Cancelled`; a job that fails raises
-    `JobFailed` with its traceback.
+    `JobFailed` with its traceback. Jobs are named `label i`, or by `labels` (one each).
     """
     total = len(arg_tuples) if progress_total is None else progress_total
     events = events if events is not None else Events()
-    jobs = [Job(fn, tuple(args), f"{label} {i}") for i, args in enumerate(arg_tuples)]
+    names = list(labels) if labels is not None else [f"{label} {i}"
+                                                     for i in range(len(arg_tuples))]
+    if len(names) != len(arg_tuples):
+        raise ValueError(f"{len(names)} labels for {len(arg_tuples)} jobs")
+    jobs = [Job(fn, tuple(args), name) for args, name in zip(arg_tuples, names, strict=True)]
     fractions = [0.0] * len(jobs)
     lock = threading.Lock()
 

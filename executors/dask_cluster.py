@@ -16,11 +16,12 @@ from __future__ import annotations
 import os
 import queue
 import uuid
+from collections.abc import Sequence
 from typing import Any
 
 from common.errors import UserError
 from executors.base import Executor, cores
-from executors.jobs import Job, limit_threads, run_job
+from executors.jobs import Job, limit_threads, preload, run_job
 
 TRIM_KEY = "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_"
 
@@ -97,6 +98,16 @@ class DaskExecutor(Executor):
         self._inbox: queue.Queue = queue.Queue()
         self._client.subscribe_topic(self._topic, self._on_topic)
         self._channel = _TopicChannel(self._topic)
+
+    def prestart(self, modules: Sequence[str] = ()) -> None:
+        """The cluster's workers are up already; each preloads `modules`, a task pinned
+        to it and not waited for (`Client.run` waits for plain functions)."""
+        if not modules:
+            return
+        for worker in self._client.scheduler_info()["workers"]:
+            self._distributed.fire_and_forget(self._client.submit(
+                preload, tuple(modules), workers=[worker], allow_other_workers=False,
+                pure=False, key=f"hri-preload-{uuid.uuid4().hex[:8]}"))
 
     @property
     def address(self) -> str:

@@ -10,12 +10,13 @@ it progresses, through a `Channel`; a function that wants to report progress cal
 from __future__ import annotations
 
 import contextlib
+import importlib
 import os
 import socket
 import sys
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -125,6 +126,19 @@ def limit_threads() -> None:
     if torch.get_num_interop_threads() != 1:
         with contextlib.suppress(RuntimeError):  # inter-op pool already started here
             torch.set_num_interop_threads(1)
+
+
+def preload(modules: Sequence[str]) -> None:
+    """Import `modules` in this worker and call each one's `warm_up()` if it has one.
+
+    What a worker's first job would otherwise pay before doing any work (imports, and
+    whatever a library sets up on first use), done as the worker starts: the submitter is
+    usually still preparing its jobs then, so the cost leaves the run's critical path.
+    """
+    for name in modules:
+        warm_up = getattr(importlib.import_module(name), "warm_up", None)
+        if callable(warm_up):
+            warm_up()
 
 
 def set_process_channel(channel: Channel | None) -> None:

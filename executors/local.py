@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import queue
 import signal
+from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
@@ -12,6 +13,7 @@ from executors.base import Executor, cores
 from executors.jobs import (
     Job,
     limit_threads,
+    preload,
     run_job,
     set_process_channel,
 )
@@ -32,10 +34,11 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _init_local_worker(channel: _QueueChannel) -> None:
+def _init_local_worker(channel: _QueueChannel, modules: tuple[str, ...]) -> None:
     _ignore_sigint()
     limit_threads()
     set_process_channel(channel)
+    preload(modules)
 
 
 class LocalExecutor(Executor):
@@ -60,12 +63,23 @@ class LocalExecutor(Executor):
         self._queue = self._manager.Queue()
         self._pool: ProcessPoolExecutor | None = None
         self._pool_of: dict[Future, ProcessPoolExecutor] = {}
+        self._preload: tuple[str, ...] = ()
+
+    def prestart(self, modules: Sequence[str] = ()) -> None:
+        """Spawn every worker now (a pool spawns them one per submitted job otherwise);
+        each preloads `modules`, and so does every worker of a pool that replaces this
+        one after a crash."""
+        self._preload = tuple(modules)
+        pool = self._ensure_pool()
+        for _ in range(self.workers):
+            pool.submit(int)  # a no-op that makes the pool spawn a worker
 
     def _ensure_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
             self._pool = ProcessPoolExecutor(self.workers, mp_context=self._ctx,
                                              initializer=_init_local_worker,
-                                             initargs=(_QueueChannel(self._queue),))
+                                             initargs=(_QueueChannel(self._queue),
+                                                       self._preload))
         return self._pool
 
     def _submit(self, tag: list[int], job: Job) -> Future:

@@ -59,6 +59,13 @@ def resolve_precision(precision: str) -> str:
     return precision
 
 
+def warm_up() -> None:
+    """What a process's first `fit` pays before it trains: torch imports `torch._dynamo`
+    (about 2 s, hundreds of modules) when the first optimizer is built. A pool worker
+    calls this as it starts (`executors.jobs.preload`), while its submitter prepares jobs."""
+    torch.optim.SGD([torch.zeros(1, requires_grad=True)], lr=0.1)
+
+
 def as_images(X: np.ndarray) -> np.ndarray:
     """Accept (n, 12, 50) or flattened (n, 600) state images; return (n, 12, 50) float32."""
     X = np.asarray(X, dtype=np.float32)
@@ -150,8 +157,11 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
                 X, X_val, y, y_val = train_test_split(
                     X, y, test_size=self.validation_fraction, random_state=self.seed)
         X_val, y_val = as_images(X_val), np.asarray(y_val)
-        if len(np.unique(y)) < 2:
+        names, counts = np.unique(y, return_counts=True)
+        if len(names) < 2:
             raise UserError("triplet training needs at least two classes")
+        if counts.max() < 2:  # no anchor would have a positive: not one triplet to learn
+            raise UserError("triplet training needs a class with at least two examples")
         torch.manual_seed(self.seed)
         rng = np.random.default_rng(self.seed)
         self.classes_ = np.unique(y)

@@ -28,12 +28,10 @@ from sklearn.base import clone
 from sklearn.model_selection import train_test_split
 
 import recognizers
-from executors import Executor, job_events, map_jobs
-from executors.serial import SerialExecutor
+from executors import job_events
 from recognizers.drift import augment_images
 from recognizers.nearest_neighbour import series_dataset
 from recognizers.nway import draw_rounds, nway_accuracy
-from scenarios.events import Events
 from scenarios.teach_a_sign.data import Demos
 
 NWAYS = (4, 8, 12, 16)
@@ -152,25 +150,28 @@ def train_fold(prototype: Any, X: np.ndarray, y: np.ndarray, X_val: np.ndarray,
     return model.fit(X, y, **extra)
 
 
-def run_folds(demos: Demos, folds: list[Fold], baselines: dict[str, np.ndarray],
-              prototype: Any, embedder: str, nways: tuple[int, ...], rounds: int,
-              repeats: int, seed: int, protocol: str, on_fold: Callable[[int, str], None],
-              on_epoch: Callable[[str, int, int, dict], None] | None = None,
-              executor: Executor | None = None, events: Events | None = None,
-              progress_offset: float = 0.0, progress_total: float | None = None,
-              augment: int = 0) -> ProtocolResult:
-    """Train one embedder per fold (clones of `prototype`, the folds as independent jobs on
-    `executor`, serial by default; `augment` drifted copies of each training image added)
-    and score test and train groups for the embedder (labelled `embedder`) and every
-    baseline."""
+def fold_jobs(demos: Demos, folds: list[Fold], prototype: Any, augment: int, seed: int
+              ) -> list[tuple]:
+    """`train_fold`'s arguments for each fold: a clone of `prototype` trained on the fold's
+    training images (plus `augment` drifted copies of each), validated on its own. Jobs,
+    not a loop, so every protocol's folds can share one pool and keep its workers busy."""
+    jobs = []
+    for k, f in enumerate(folds):
+        X, y = augment_images(demos.images[f.train], demos.labels[f.train], augment,
+                              np.random.default_rng([seed, k, 2]))
+        jobs.append((prototype, X, y, demos.images[f.val], demos.labels[f.val]))
+    return jobs
+
+
+def score_folds(demos: Demos, folds: list[Fold], models: list[Any],
+                baselines: dict[str, np.ndarray], embedder: str, nways: tuple[int, ...],
+                rounds: int, repeats: int, seed: int, protocol: str,
+                on_fold: Callable[[int, str], None],
+                on_epoch: Callable[[str, int, int, dict], None] | None = None
+                ) -> ProtocolResult:
+    """Score every fold's test and train groups for its trained embedder (labelled
+    `embedder`) and every baseline, on the same rounds."""
     result = ProtocolResult()
-    train = [augment_images(demos.images[f.train], demos.labels[f.train], augment,
-                            np.random.default_rng([seed, k, 2])) for k, f in enumerate(folds)]
-    models = map_jobs(executor or SerialExecutor(), train_fold,
-                      [(prototype, X, y, demos.images[f.val], demos.labels[f.val])
-                       for (X, y), f in zip(train, folds, strict=True)],
-                      events, label=f"{protocol} fold", progress_offset=progress_offset,
-                      progress_total=progress_total)
     for f, (fold, model) in enumerate(zip(folds, models, strict=True)):
         on_fold(f, fold.name)
         history = getattr(model, "history_", None)

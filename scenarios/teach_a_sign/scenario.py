@@ -15,7 +15,7 @@ import numpy as np
 import torch
 
 from common.settings import data_dir
-from executors import Execution
+from executors import Execution, Executor, map_jobs
 from recognizers.state_image import state_image_rgb
 from scenarios.events import Events, Figure
 from scenarios.result import Result
@@ -28,16 +28,24 @@ from scenarios.teach_a_sign.protocol import (
     ProtocolResult,
     baseline_distances,
     class_folds,
+    fold_jobs,
     label,
     performer_folds,
-    run_folds,
+    score_folds,
     session_pairs,
     spread_pick,
     summary,
     table1,
     table2,
+    train_fold,
 )
-from scenarios.teach_a_sign.unseen import PROTOCOL, Vocabulary, run_strict_unseen, vocabulary_split
+from scenarios.teach_a_sign.unseen import (
+    PROTOCOL,
+    Vocabulary,
+    score_strict_unseen,
+    unseen_job,
+    vocabulary_split,
+)
 
 
 def load_demos(c: TeachASignConfig) -> Demos:
@@ -75,28 +83,36 @@ def _plan(c: TeachASignConfig, demos: Demos) -> dict[str, list]:
 
 def run(config: TeachASignConfig, events: Events,
         execution: Execution | None = None) -> Result:
-    """Every protocol's folds as jobs on `execution`'s executor (serial by default)."""
+    """Every protocol's folds as jobs on `execution`'s executor (serial by default).
+
+    The executor's workers start first and warm up (imports, the embedder's `warm_up`)
+    while this process generates the data and the baselines' distances.
+    """
     torch.set_num_threads(1)
     c = config
     events.log(f"teach-a-sign on {c.dataset} data (seed {c.seed}), embedder "
                f"{c.embedder.name}")
-    demos = load_demos(c)
-    events.log(f"{len(demos)} demonstrations of {len(demos.classes)} signs")
-    events.check_cancelled()
-    baselines = baseline_distances(demos, [b for b in c.baselines if b != c.embedder.name],
-                                   c.dtw_step)
-    plan = _plan(c, demos)
-    nways = tuple(n for n in NWAYS if c.dataset == "auslan" or n <= len(demos.classes))
-    vocabulary = None
-    if c.dataset == "synthetic" and c.vocabulary > 0:
-        events.log(f"strict-unseen: {c.vocabulary} pseudo-signs to train on")
-        vocabulary = vocabulary_split(c.vocabulary, c.performers, c.vocabulary_repeats,
-                                      c.seed, c.validation_fraction, c.bad_rate,
-                                      c.variability)
-    total = sum(len(v) for v in plan.values()) + (vocabulary is not None) + max(c.episodes, 0)
-    result = Result("teach-a-sign", c)
-    protocol = _run_protocols(c, demos, plan, baselines, nways, total, result, events,
-                              execution or Execution(), vocabulary)
+    prototype = c.embedder.build(seed=c.seed)
+    with (execution or Execution()).make() as executor:
+        executor.prestart((train_fold.__module__, type(prototype).__module__))
+        demos = load_demos(c)
+        events.log(f"{len(demos)} demonstrations of {len(demos.classes)} signs")
+        events.check_cancelled()
+        baselines = baseline_distances(
+            demos, [b for b in c.baselines if b != c.embedder.name], c.dtw_step)
+        plan = _plan(c, demos)
+        nways = tuple(n for n in NWAYS if c.dataset == "auslan" or n <= len(demos.classes))
+        vocabulary = None
+        if c.dataset == "synthetic" and c.vocabulary > 0:
+            events.log(f"strict-unseen: {c.vocabulary} pseudo-signs to train on")
+            vocabulary = vocabulary_split(c.vocabulary, c.performers, c.vocabulary_repeats,
+                                          c.seed, c.validation_fraction, c.bad_rate,
+                                          c.variability)
+        total = (sum(len(v) for v in plan.values()) + (vocabulary is not None)
+                 + max(c.episodes, 0))
+        result = Result("teach-a-sign", c)
+        protocol = _run_protocols(c, prototype, demos, plan, baselines, nways, total,
+                                  result, events, executor, vocabulary)
     first = plan["loco"][0] if plan["loco"] else None
     model = protocol.models.get(f"loco:{first.name}") if first else None
     if model is not None and hasattr(model, "state_dict"):
@@ -121,16 +137,21 @@ def run(config: TeachASignConfig, events: Events,
     return result
 
 
-def _run_protocols(c: TeachASignConfig, demos: Demos, plan: dict[str, list],
-                   baselines: dict[str, np.ndarray], nways: tuple[int, ...], total: int,
-                   result: Result, events: Events, execution: Execution,
-                   vocabulary: Vocabulary | None) -> ProtocolResult:
-    done = [0]
+def _run_protocols(c: TeachASignConfig, prototype: object, demos: Demos,
+                   plan: dict[str, list], baselines: dict[str, np.ndarray],
+                   nways: tuple[int, ...], total: int, result: Result, events: Events,
+                   executor: Executor, vocabulary: Vocabulary | None) -> ProtocolResult:
+    """Every protocol's trainings as one batch of jobs, then each protocol scored.
+
+    One batch, not one per protocol: a protocol of one fold (strict, performer,
+    strict-unseen) would otherwise hold a pool's other workers idle. The largest training
+    (strict-unseen's, on hundreds of pseudo-signs) goes first so it does not start last.
+    Each job is seeded by the config alone, so the order changes no number.
+    """
     curves: dict[str, tuple] = {}
 
     def on_fold(_: int, name: str) -> None:  # called when a trained fold is scored
         events.check_cancelled()
-        done[0] += 1
 
     def on_epoch(name: str, epoch: int, _: int, history: dict) -> None:
         xs = list(range(1, epoch + 1))
@@ -139,29 +160,31 @@ def _run_protocols(c: TeachASignConfig, demos: Demos, plan: dict[str, list],
         events.figure("learning_curves", Figure.lines(
             "triplet loss per epoch", curves, "epoch", "loss"))
 
-    prototype = c.embedder.build(seed=c.seed)
+    jobs = [unseen_job(vocabulary, prototype)] if vocabulary is not None else []
+    labels = [f"{PROTOCOL} training"] if vocabulary is not None else []
+    for name, folds in plan.items():
+        jobs += fold_jobs(demos, folds, prototype, c.augment, c.seed)
+        labels += [f"{name} fold {k}" for k in range(len(folds))]
+    models = map_jobs(executor, train_fold, jobs, events, labels=labels, progress_total=total)
     protocol = ProtocolResult()
-    with execution.make() as executor:
-        for name, folds in plan.items():
-            part = run_folds(demos, folds, baselines, prototype, label(c.embedder.name),
-                             nways, c.rounds, c.eval_repeats, c.seed, name, on_fold,
-                             on_epoch, executor=executor, events=events,
-                             progress_offset=done[0], progress_total=total,
-                             augment=c.augment)
-            protocol.rows += part.rows
-            protocol.histories.update({f"{name}:{k}": v for k, v in part.histories.items()})
-            protocol.models.update({f"{name}:{k}": v for k, v in part.models.items()})
-            _report(name, part, nways, result, events)
-        if vocabulary is not None:
-            part = run_strict_unseen(vocabulary, demos, baselines, prototype,
-                                     label(c.embedder.name), nways, c.rounds,
-                                     c.eval_repeats, c.seed, executor, events, done[0],
-                                     total)
-            done[0] += 1
-            protocol.rows += part.rows
-            protocol.histories.update(part.histories)
-            protocol.models.update(part.models)
-            _report(PROTOCOL, part, nways, result, events)
+    start = int(vocabulary is not None)
+    embedder = label(c.embedder.name)
+    for name, folds in plan.items():
+        part = score_folds(demos, folds, models[start:start + len(folds)], baselines,
+                           embedder, nways, c.rounds, c.eval_repeats, c.seed, name, on_fold,
+                           on_epoch)
+        start += len(folds)
+        protocol.rows += part.rows
+        protocol.histories.update({f"{name}:{k}": v for k, v in part.histories.items()})
+        protocol.models.update({f"{name}:{k}": v for k, v in part.models.items()})
+        _report(name, part, nways, result, events)
+    if vocabulary is not None:
+        part = score_strict_unseen(models[0], demos, baselines, embedder, nways, c.rounds,
+                                   c.eval_repeats, c.seed)
+        protocol.rows += part.rows
+        protocol.histories.update(part.histories)
+        protocol.models.update(part.models)
+        _report(PROTOCOL, part, nways, result, events)
     return protocol
 
 

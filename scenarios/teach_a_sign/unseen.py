@@ -21,11 +21,9 @@ from typing import Any
 import numpy as np
 
 from common.errors import UserError
-from executors import Executor, map_jobs
 from recognizers.metrics import cosine_distances
-from scenarios.events import Events
 from scenarios.teach_a_sign.data import Demos, pseudo_demos
-from scenarios.teach_a_sign.protocol import ProtocolResult, score_rounds, train_fold
+from scenarios.teach_a_sign.protocol import ProtocolResult, score_rounds
 
 PROTOCOL = "strict_unseen"
 #: share of the queries of a taught sign, shown by somebody other than its teacher, that
@@ -91,21 +89,19 @@ def performer_pairs(groups: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
             for who in sorted(set(groups.tolist()))]
 
 
-def run_strict_unseen(vocabulary: Vocabulary, demos: Demos,
-                      baselines: dict[str, np.ndarray], prototype: Any, embedder: str,
-                      nways: tuple[int, ...], rounds: int, repeats: int, seed: int,
-                      executor: Executor, events: Events | None = None,
-                      progress_offset: float = 0.0, progress_total: float | None = None
-                      ) -> ProtocolResult:
-    """Train one embedder on the pseudo-signs (a job on `executor`) and score the paper
-    signs' rounds for it and the baselines (distances over `demos`, all of them)."""
-    v = vocabulary
-    pseudo = v.demos
-    model, = map_jobs(executor, train_fold,
-                      [(prototype, pseudo.images[v.train], pseudo.labels[v.train],
-                        pseudo.images[v.val], pseudo.labels[v.val])], events,
-                      label=f"{PROTOCOL} training", progress_offset=progress_offset,
-                      progress_total=progress_total)
+def unseen_job(vocabulary: Vocabulary, prototype: Any) -> tuple:
+    """`train_fold`'s arguments for the embedder of this protocol: trained on the
+    pseudo-signs, validated (early stopping) on the held-out ones."""
+    v, pseudo = vocabulary, vocabulary.demos
+    return (prototype, pseudo.images[v.train], pseudo.labels[v.train], pseudo.images[v.val],
+            pseudo.labels[v.val])
+
+
+def score_strict_unseen(model: Any, demos: Demos, baselines: dict[str, np.ndarray],
+                        embedder: str, nways: tuple[int, ...], rounds: int, repeats: int,
+                        seed: int) -> ProtocolResult:
+    """The paper signs' rounds for the embedder `model` trained by `unseen_job` and the
+    baselines (distances over `demos`, all of them)."""
     everyone = np.arange(len(demos))
     groups = {"test": [(everyone, everyone)], "performer": performer_pairs(demos.groups)}
     dists = {embedder: model.pairwise(demos.images), **baselines}

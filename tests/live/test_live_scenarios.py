@@ -38,9 +38,10 @@ def test_live_fed_teach_then_recognise_matches_the_file(tmp_path):
     from scenarios.teach_a_sign.library import SignLibrary
 
     sessions = generate_corpus(performers=1, repeats=2, seed=0)
-    track = track_from_bvh(sessions[0].motion)
-    X = np.stack([state_image(track.cut(d.start, d.end).series) for d in sessions[0].demos])
-    y = np.array([d.sign for d in sessions[0].demos])
+    tracks = [track_from_bvh(s.motion) for s in sessions]  # two takes of each sign
+    X = np.stack([state_image(t.cut(d.start, d.end).series)
+                  for t, s in zip(tracks, sessions, strict=True) for d in s.demos])
+    y = np.array([d.sign for s in sessions for d in s.demos])
     # a tiny embedder: that both feeds give the same answer is the point, not its accuracy
     model = TripletCNN(width=4, embedding_dim=16, batch_size=32, max_epochs=1, seed=0).fit(
         X, y, X, y)

@@ -66,3 +66,15 @@ def fit_fold(held_out: int, seed: int) -> dict:
               cancelled=events.check_cancelled)
     weights = {k: v.detach().numpy().copy() for k, v in model.model_.state_dict().items()}
     return {"weights": weights, "val_loss": np.array(model.history_["val_loss"])}
+
+
+WARMED: list[int] = []
+
+
+def warm_up() -> None:
+    """Called by `executors.jobs.preload` when a worker prestarts with this module."""
+    WARMED.append(os.getpid())
+
+
+def warmed_here() -> bool:
+    return os.getpid() in WARMED

@@ -49,6 +49,23 @@ def test_map_jobs_returns_results_in_order_and_forwards_progress(name, request):
         assert os.getpid() not in pids
 
 
+@pytest.mark.parametrize("name", ["local", "dask"])
+def test_prestarted_workers_have_warmed_up_before_the_first_job(name):
+    with make_executor(name, workers=2) as executor:
+        executor.prestart(("sweep_jobs",))
+        assert map_jobs(executor, sweep_jobs.warmed_here, [()] * 4) == [True] * 4
+
+
+def test_map_jobs_names_each_job_by_its_label():
+    events = Recorder()
+    map_jobs(make_executor("serial"), sweep_jobs.report_progress, [(1,), (1,)], events,
+             labels=["loco fold 0", "strict fold 0"])
+    assert {"[loco fold 0] hello from the worker", "[strict fold 0] hello from the worker"
+            } <= set(events.logs)
+    with pytest.raises(ValueError, match="1 labels for 2 jobs"):
+        map_jobs(make_executor("serial"), sweep_jobs.square, [(1,), (2,)], labels=["one"])
+
+
 @pytest.mark.slow
 def test_folds_as_jobs_give_the_serial_weights_bit_for_bit(local, dask_local_cluster):
     """A scenario's folds on a pool or a cluster: same seed → the serial run's numbers."""

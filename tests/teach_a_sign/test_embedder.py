@@ -72,6 +72,16 @@ def test_bad_checkpoint_is_a_user_error(tmp_path) -> None:
         TripletCNN.load(bad)
 
 
+@pytest.mark.parametrize("y, message", [
+    (np.zeros(6), "at least two classes"),
+    (np.arange(6), "a class with at least two examples"),  # no anchor has a positive
+])
+def test_training_data_that_gives_no_triplet_is_refused(y, message) -> None:
+    X = np.random.default_rng(0).normal(size=(6, 12, 50)).astype(np.float32)
+    with pytest.raises(UserError, match=message):
+        TripletCNN(width=2, embedding_dim=4, max_epochs=1).fit(X, y, X, y)
+
+
 def test_nway_on_a_toy_embedding_with_known_answers() -> None:
     labels = np.repeat(np.arange(5), 4)
     # perfect clusters: positives always nearest → accuracy 1

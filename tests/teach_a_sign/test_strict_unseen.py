@@ -8,16 +8,16 @@ import torch
 
 import scenarios.teach_a_sign.embedder as embedder_module
 from common.errors import UserError
-from executors.serial import SerialExecutor
 from recognizers.metrics import cosine_distances
 from scenarios.components import Component
 from scenarios.teach_a_sign.data import synthetic_demos
 from scenarios.teach_a_sign.embedder import cached_embedder, preset_embedder
-from scenarios.teach_a_sign.protocol import baseline_distances, summary
+from scenarios.teach_a_sign.protocol import baseline_distances, summary, train_fold
 from scenarios.teach_a_sign.unseen import (
     PROTOCOL,
     open_set_threshold,
-    run_strict_unseen,
+    score_strict_unseen,
+    unseen_job,
     vocabulary_split,
 )
 
@@ -34,8 +34,8 @@ def test_cnn_beats_both_baselines_on_signs_it_never_trained_on() -> None:
     assert not trained & set(demos.classes)  # no paper sign in training
     assert not trained & set(vocabulary.demos.labels[vocabulary.val].tolist())
     baselines = baseline_distances(demos, ["dtw-1nn", "raw-1nn"], 3)
-    result = run_strict_unseen(vocabulary, demos, baselines, preset_embedder().build(seed=0),
-                               "cnn", (4, 16), 300, 1, 0, SerialExecutor())
+    model = train_fold(*unseen_job(vocabulary, preset_embedder().build(seed=0)))
+    result = score_strict_unseen(model, demos, baselines, "cnn", (4, 16), 300, 1, 0)
     stats = summary(result.rows, PROTOCOL)
     for group in ("test", "performer"):  # any pair; taught by one, shown by another
         for n in (4, 16):
