@@ -30,8 +30,9 @@ class Execution:
     """How a run is executed: recorded beside its config (`execution` in results.json).
 
     `executor` names a registered executor; `address` is a Dask scheduler (empty: start a
-    LocalCluster); `workers` sizes the pool or LocalCluster (0: one per core; unused by
-    serial). `requested` is set only by `resolved()`: what was asked for when it chose
+    LocalCluster); `workers` sizes the pool or LocalCluster (0: one per core; a resolved
+    serial execution says 1, the process it runs in). `requested` is set only by
+    `resolved()`: what was asked for when it chose
     another executor (`auto`).
     """
 
@@ -53,14 +54,17 @@ class Execution:
         """The executor a run will actually use and its worker count, decided once (at
         the run's start), so results.json says what ran, not what was asked: `auto`
         becomes `local` with its pool size or `serial`, by the cores free now (see
-        `executors.auto`); a pool or LocalCluster of 0 workers gets the core count. A
+        `executors.auto`); a pool or LocalCluster of 0 workers gets the core count, serial
+        always 1. A
         resolved execution resolves to itself, and makes the same executor every time."""
         if self.executor == "auto":
             from executors.auto import pool_size
 
             pool = pool_size(self.workers or None)
             return Execution("local", workers=pool, requested="auto") if pool > 1 else (
-                Execution("serial", requested="auto"))
+                Execution("serial", workers=1, requested="auto"))
+        if self.executor == "serial" and self.workers != 1:
+            return replace(self, workers=1)  # one process, this one
         if self.workers == 0 and (self.executor == "local" or (
                 self.executor == "dask" and not self.address)):
             return replace(self, workers=cores())

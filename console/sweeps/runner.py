@@ -30,7 +30,8 @@ ERROR_LINES = 12
 def run_cell(scenario_name: str, config_values: dict[str, Any]) -> Result:
     """The job of one cell, on a worker: build the config, run the scenario serially."""
     scenario = scenarios.get(scenario_name)
-    return run_scenario(scenario, scenario.build(config_values), job_events(), Execution())
+    return run_scenario(scenario, scenario.build(config_values), job_events(),
+                        Execution().resolved())
 
 
 @dataclass
@@ -129,7 +130,7 @@ def _record_cell(sweep: SweepDir, cell: Cell, outcome: Outcome, started: datetim
     if result.status == "cancelled":
         sweep.update(cell.id, status="pending")
         return "pending"
-    recorded = record(result, sweep.runs, started, Execution())
+    recorded = record(result, sweep.runs, started, Execution().resolved())
     if recorded.run_dir is None:
         sweep.update(cell.id, status="failed", error=recorded.error, finished=now())
         return "failed"

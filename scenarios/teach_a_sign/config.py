@@ -34,8 +34,8 @@ class TeachASignConfig:
     drift: str = setting("none", "day-to-day drift correction of the Auslan recordings "
                          "(session: each session's tracker offset, rotation and bend gain "
                          "against its own statistics)", "data", choices=("none", "session"))
-    velocity: bool = setting(False, "Auslan: the hand's velocity in place of its tracker "
-                             "position (no origin to drift)", "data")
+    velocity: bool = setting(False, "the hand's velocity in place of its tracker position "
+                             "(no origin to drift; a sign's movement stands out)", "data")
     auslan_signs: int = setting(0, "use only the first N Auslan signs (0: all 95)", "data",
                                 NON_NEGATIVE)
     performers: int = setting(12, "synthetic performers", "data", Range(2))
@@ -100,6 +100,11 @@ PAPER = {"performers": 12, "repeats": 3, "folds": 16, "rounds": 1000, "eval_repe
          "embedder.batch_size": 128, "embedder.max_epochs": 200, "embedder.lr_patience": 4,
          "embedder.stop_patience": 10, "embedder.margin": 0.2,
          "embedder.negative_pool": 8}
-PRESETS = {"quick": QUICK, "paper": PAPER}
+# the real glove across days: quick's budget with the width 95 real classes need and one
+# drifted copy of each training demonstration (cross-session 4-way 0.97, 16-way 0.92)
+AUSLAN = {**QUICK, "dataset": "auslan", "embedder.width": 16, "augment": 1}
+PRESETS = {"quick": QUICK, "paper": PAPER, "auslan": AUSLAN}
 PRESET_HELP = {"quick": "6 performers, 4 folds, a width-8 CNN for 40 epochs: minutes",
-               "paper": "the paper's budget (16 folds, 200 epochs, SGD 0.001): hours"}
+               "paper": "the paper's budget (16 folds, 200 epochs, SGD 0.001): hours",
+               "auslan": "the Auslan recordings, a width-16 CNN, one drifted copy per "
+                         "training demonstration: holds across days (about 4 minutes)"}

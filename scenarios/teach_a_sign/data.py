@@ -39,6 +39,9 @@ class Demos:
     fps: float
     stats: dict[str, float] = field(default_factory=dict)
     arm_length: float | None = None  # shoulder→wrist in location units (None: Auslan)
+    #: the hand's positions, where `series` (and the images) carry its velocity instead
+    #: (`with_velocity`): what a robot imitates. None: `series` are the positions
+    positions: list[np.ndarray] | None = None
 
     @property
     def classes(self) -> list[str]:
@@ -51,7 +54,23 @@ class Demos:
         idx = np.flatnonzero(keep)
         return Demos(self.labels[idx], self.groups[idx], self.images[idx],
                      [self.series[i] for i in idx], self.fps, dict(self.stats),
-                     self.arm_length)
+                     self.arm_length,
+                     None if self.positions is None else [self.positions[i] for i in idx])
+
+    def with_velocity(self) -> Demos:
+        """Every recognizer's input (series and state images) with the hand's velocity in
+        place of its position (`recognizers.drift.velocity_series`): no tracker origin to
+        drift, and a sign's movement (a shake, a twist) stands out from where it is made.
+        The positions stay in `positions` for imitation."""
+        if self.positions is not None:
+            return self
+        series = [velocity_series(s, self.fps) for s in self.series]
+        return Demos(self.labels, self.groups, np.stack([state_image(s) for s in series]),
+                     series, self.fps, dict(self.stats), self.arm_length, self.series)
+
+    def imitation_series(self, i: int) -> np.ndarray:
+        """Demonstration `i` as a robot imitates it: positions, whatever `series` holds."""
+        return (self.positions if self.positions is not None else self.series)[i]
 
 
 def _pack(tracks: list[HandTrack], labels: list[str], groups: list[str], fps: float,
@@ -122,11 +141,9 @@ def auslan_demos(data_dir: str, hand: str = "right", signs: tuple[str, ...] | No
                                    np.array([r.session for r in recordings]))
         tracks = [HandTrack(f, t.fps, t.handedness, t.arm_length)
                   for f, t in zip(fixed, tracks, strict=True)]
-    if velocity:
-        tracks = [HandTrack(velocity_series(t.series, t.fps), t.fps, t.handedness,
-                            t.arm_length) for t in tracks]
-    return _pack(tracks, [r.sign for r in recordings], [r.session for r in recordings],
-                 recordings[0].fps, {"demos.kept": float(len(recordings))})
+    demos = _pack(tracks, [r.sign for r in recordings], [r.session for r in recordings],
+                  recordings[0].fps, {"demos.kept": float(len(recordings))})
+    return demos.with_velocity() if velocity else demos
 
 
 def write_glove_recordings(out: str, performers: int = 12, repeats: int = 3, seed: int = 0,

@@ -31,7 +31,7 @@ from scenarios.teach_a_sign.unseen import open_set_threshold
 
 
 def _track(demos: Demos, i: int) -> HandTrack:
-    return HandTrack(demos.series[i], demos.fps, "right", demos.arm_length)
+    return HandTrack(demos.imitation_series(i), demos.fps, "right", demos.arm_length)
 
 
 def _first_by(demos: Demos, name: str, who: str) -> int | None:

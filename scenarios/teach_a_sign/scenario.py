@@ -55,7 +55,8 @@ def load_demos(c: TeachASignConfig) -> Demos:
         if c.auslan_signs > 0:
             demos = demos.subset(np.isin(demos.labels, demos.classes[:c.auslan_signs]))
         return demos
-    return synthetic_demos(c.performers, c.repeats, c.seed, c.bad_rate, c.variability)
+    demos = synthetic_demos(c.performers, c.repeats, c.seed, c.bad_rate, c.variability)
+    return demos.with_velocity() if c.velocity else demos
 
 
 def _plan(c: TeachASignConfig, demos: Demos) -> dict[str, list]:
@@ -107,7 +108,7 @@ def run(config: TeachASignConfig, events: Events,
             events.log(f"strict-unseen: {c.vocabulary} pseudo-signs to train on")
             vocabulary = vocabulary_split(c.vocabulary, c.performers, c.vocabulary_repeats,
                                           c.seed, c.validation_fraction, c.bad_rate,
-                                          c.variability)
+                                          c.variability, velocity=c.velocity)
         total = (sum(len(v) for v in plan.values()) + (vocabulary is not None)
                  + max(c.episodes, 0))
         result = Result("teach-a-sign", c)

@@ -46,13 +46,15 @@ class Vocabulary:
 
 def vocabulary_split(count: int, performers: int, repeats: int, seed: int,
                      fraction: float, bad_rate: float = 0.12, variability: float = 1.0,
-                     signers: int = SIGNERS) -> Vocabulary:
+                     signers: int = SIGNERS, velocity: bool = False) -> Vocabulary:
     """`count` pseudo-signs by the run's `performers` and more people, `signers` in all
     (when that is more); `fraction` of the pseudo-signs (not of their demonstrations)
     validate, so early stopping and the open-set threshold see signs the network never
-    trained on, as the paper signs will be."""
+    trained on, as the paper signs will be; `velocity` as `Demos.with_velocity`."""
     demos = pseudo_demos(count, max(performers, signers), repeats, seed, bad_rate,
                          variability)
+    if velocity:  # the same input as the paper signs it will be tested on
+        demos = demos.with_velocity()
     classes = np.array(demos.classes)
     rng = np.random.default_rng([seed, 17])
     held = rng.choice(classes, max(int(round(fraction * len(classes))), 2), replace=False)

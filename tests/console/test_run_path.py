@@ -42,7 +42,7 @@ def test_a_finished_run_is_ok_timed_and_records_its_execution(tmp_path):
 
 @pytest.mark.parametrize(("load", "expected"), [
     (0.0, {"executor": "local", "address": "", "workers": 2, "requested": "auto"}),
-    (1.5, {"executor": "serial", "address": "", "workers": 0, "requested": "auto"})])
+    (1.5, {"executor": "serial", "address": "", "workers": 1, "requested": "auto"})])
 def test_auto_is_recorded_as_the_executor_it_chose_and_the_scenario_ran_on_that(
         tmp_path, monkeypatch, load, expected):
     import executors.auto
@@ -73,7 +73,7 @@ def test_a_bug_is_a_failed_run_with_its_traceback_and_partial_tables(tmp_path):
     assert "return 1 / 0" in (recorded.run_dir / TRACEBACK).read_text()
     assert len(data["tables"]["steps"]) == 3 and (recorded.run_dir / "steps.csv").is_file()
     assert (recorded.run_dir / "plots" / "curve.png").is_file()
-    assert data["execution"] == Execution().to_dict()
+    assert data["execution"] == Execution().resolved().to_dict()  # serial, workers 1
     assert events.logs[-1] == "step 3 of 3"  # the caller's events saw everything too
 
 

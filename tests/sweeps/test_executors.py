@@ -153,7 +153,7 @@ def test_auto_picks_the_pool_only_when_more_than_one_core_is_free(monkeypatch, l
 
 
 @pytest.mark.parametrize(("load", "workers", "kind", "size"), [
-    (0.0, 0, "local", 2), (0.0, 1, "serial", 0), (1.2, 0, "serial", 0)])
+    (0.0, 0, "local", 2), (0.0, 1, "serial", 1), (1.2, 0, "serial", 1)])
 def test_resolved_auto_names_the_executor_auto_makes(monkeypatch, load, workers, kind,
                                                        size):
     import executors.auto
@@ -173,7 +173,8 @@ def test_resolved_fills_in_pool_sizes_and_keeps_explicit_executions(monkeypatch)
     monkeypatch.setattr(executors, "cores", lambda: 4)
     assert Execution("local").resolved() == Execution("local", workers=4)
     assert Execution("dask").resolved() == Execution("dask", workers=4)
-    for kept in (Execution(), Execution("local", workers=2),
+    assert Execution().resolved() == Execution(workers=1)  # serial: this one process
+    for kept in (Execution("local", workers=2),
                  Execution("dask", address="tcp://10.0.0.5:8786")):
         assert kept.resolved() == kept and "requested" not in kept.to_dict()
     with pytest.raises(UserError, match="slurm"):

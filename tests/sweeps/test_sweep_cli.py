@@ -69,7 +69,7 @@ def test_cells_record_their_serial_execution_and_the_manifest_the_sweeps(local_s
                                                  "workers": 2}
     for cell in manifest(local_sweep)["cells"]:
         results = json.loads((local_sweep / cell["run_dir"] / "results.json").read_text())
-        assert results["execution"] == {"executor": "serial", "address": "", "workers": 0}
+        assert results["execution"] == {"executor": "serial", "address": "", "workers": 1}
 
 
 @pytest.fixture

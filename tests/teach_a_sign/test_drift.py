@@ -59,3 +59,21 @@ def test_velocity_ignores_where_the_tracker_origin_sits() -> None:
     np.testing.assert_allclose(velocity_series(moved, 100.0), velocity_series(s, 100.0),
                                atol=1e-9)
     assert np.abs(velocity_series(s, 100.0)[:, :3]).max() > 0
+
+
+def test_velocity_demos_keep_the_positions_for_imitation_and_ignore_the_origin() -> None:
+    from scenarios.teach_a_sign.data import Demos
+
+    rng = np.random.default_rng(0)
+    series = [_series(rng) for _ in range(3)]
+    shifted = [s + np.r_[0.3, -0.2, 0.1, np.zeros(9)] for s in series]  # tracker moved
+    demos, moved = (Demos(np.array(["a", "b", "a"]), np.array(["P1", "P1", "P2"]),
+                          np.stack([state_image(s) for s in ss]), ss, 60.0)
+                    for ss in (series, shifted))
+    fast, fast_moved = demos.with_velocity(), moved.with_velocity()
+    assert not np.allclose(demos.images, moved.images)
+    np.testing.assert_allclose(fast.images, fast_moved.images, atol=1e-5)
+    np.testing.assert_allclose(fast.images[1], state_image(velocity_series(series[1], 60.0)))
+    assert fast.imitation_series(2) is series[2] and demos.imitation_series(2) is series[2]
+    part = fast.subset(np.array([False, True, True]))
+    assert part.imitation_series(0) is series[1] and part.with_velocity() is part

@@ -99,3 +99,12 @@ def test_open_set_threshold_refuses_signs_shown_once() -> None:
     points, labels, groups = _circle(3, people=1)
     with pytest.raises(UserError, match="two demonstrations"):
         open_set_threshold(_Identity(), points, labels, groups)
+
+
+def test_velocity_vocabulary_trains_on_the_input_the_paper_signs_are_tested_on() -> None:
+    plain = vocabulary_split(12, 2, 1, seed=0, fraction=0.2, signers=2)
+    fast = vocabulary_split(12, 2, 1, seed=0, fraction=0.2, signers=2, velocity=True)
+    assert plain.demos.positions is None
+    assert fast.demos.positions is not None and not np.allclose(fast.demos.images,
+                                                                 plain.demos.images)
+    np.testing.assert_array_equal(fast.demos.images, plain.demos.with_velocity().images)

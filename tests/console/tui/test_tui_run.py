@@ -43,7 +43,7 @@ async def test_quick_run_fills_tables_in_their_views_and_writes_the_run_dir(app,
         run_dir = screen.outcome.run_dir
         assert run_dir.parent == runs_dir and results(run_dir)["status"] == "ok"
         assert results(run_dir)["execution"] == {"executor": "serial", "address": "",
-                                                 "workers": 0}
+                                                 "workers": 1}
         assert (run_dir / "q_table.csv").is_file()
         assert screen.query_one("#frame").rgb is not None  # the live frame pane showed one
         assert "ok" in str(screen.query_one("#run-title").render())
