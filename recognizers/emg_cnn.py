@@ -334,6 +334,15 @@ class EmgCNN(EmgClassifier):
         with torch.no_grad():
             return torch.softmax(self.module_(self._windows(X)), dim=1).numpy()
 
+    def state_dict(self) -> dict[str, torch.Tensor]:
+        """Weights (`net.*`) and what windows pass before them (`input.*`: the session
+        channel RMS, the armband's shift) as tensors: the weights alone predict wrongly."""
+        check_is_fitted(self)
+        state = {f"net.{k}": v.detach().clone() for k, v in self.module_.state_dict().items()}
+        state["input.channel_shift"] = torch.tensor([self.channel_shift_])
+        if self.normalise == "session":
+            state["input.channel_scale"] = torch.from_numpy(np.float32(self.channel_scale_))
+        return state
 
 
 def pretrain_folder(setting: str) -> Path | None:

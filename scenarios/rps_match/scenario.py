@@ -115,8 +115,8 @@ def _table1(config: RPSMatchConfig, train: Windows, test: Windows, events: Event
     events.table("table1", rows)
     for row, key in zip(rows, ("ensemble", "knn", emg, base), strict=True):
         result.metrics[f"{key}.accuracy"] = row["accuracy"]
-    if hasattr(ensemble.emg_, "module_"):  # a torch member: keep its weights
-        result.models[emg] = ensemble.emg_.module_.state_dict()
+    if hasattr(ensemble.emg_, "state_dict"):  # a torch member: keep its weights
+        result.models[emg] = ensemble.emg_.state_dict()
     return ensemble, fitted
 
 

@@ -138,6 +138,24 @@ def test_realign_of_an_adapted_model_retakes_its_statistics_under_the_turn():
     assert model.score(Xn[1::2], yn[1::2]) > 0.85
 
 
+def test_saved_dcnn_carries_the_input_normalisation_its_weights_need():
+    from recognizers.emg_cnn import network, window_normalise
+
+    X, y = person(0, shift=2)
+    model = EmgCNN(**SMALL, seed=0).fit(*person(1))
+    model.realign(X, y)
+    state = model.state_dict()
+    shift = int(state["input.channel_shift"])
+    assert shift == model.channel_shift_ != 0
+    net = network(8, SMALL["width"], len(model.classes_), model.batch_norm).eval()
+    net.load_state_dict({k[4:]: v for k, v in state.items() if k.startswith("net.")})
+    x = np.roll(window_normalise(X.reshape(len(X), 8, -1)), -shift, axis=1)
+    x = x / state["input.channel_scale"].numpy()[None, :, None]
+    with torch.no_grad():
+        proba = torch.softmax(net(torch.from_numpy(x.astype(np.float32))), dim=1).numpy()
+    np.testing.assert_allclose(proba, model.predict_proba(X), atol=1e-5)
+
+
 def test_updating_module_realigns_and_keeps_the_old_windows():
     X, y = person(1)
     model = EmgCNN(**SMALL).fit(X, y)
