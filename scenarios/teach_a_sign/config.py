@@ -100,9 +100,12 @@ PAPER = {"performers": 12, "repeats": 3, "folds": 16, "rounds": 1000, "eval_repe
          "embedder.batch_size": 128, "embedder.max_epochs": 200, "embedder.lr_patience": 4,
          "embedder.stop_patience": 10, "embedder.margin": 0.2,
          "embedder.negative_pool": 8}
+#: fields a run on the Auslan recordings does not read
+SYNTHETIC_ONLY = ("performers", "vocabulary", "folds", "strict_folds", "performer_folds")
 # the real glove across days: quick's budget with the width 95 real classes need and one
 # drifted copy of each training demonstration (cross-session 4-way 0.97, 16-way 0.92)
-AUSLAN = {**QUICK, "dataset": "auslan", "embedder.width": 16, "augment": 1}
+AUSLAN = {**{k: v for k, v in QUICK.items() if k not in SYNTHETIC_ONLY}, "dataset": "auslan",
+          "embedder.width": 16, "augment": 1}
 PRESETS = {"quick": QUICK, "paper": PAPER, "auslan": AUSLAN}
 PRESET_HELP = {"quick": "6 performers, 4 folds, a width-8 CNN for 40 epochs: minutes",
                "paper": "the paper's budget (16 folds, 200 epochs, SGD 0.001): hours",
