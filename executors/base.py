@@ -46,6 +46,10 @@ class Executor(ABC):
         self.max_attempts = max_attempts
         self._should_stop: Callable[[], bool] | None = None
         self._generation = 0
+        #: set while `run` is active: forwards the messages sent so far at once (an
+        #: in-process executor calls it from its channel, so a job's progress is seen
+        #: while the job runs, not after it)
+        self._absorb_now: Callable[[], None] | None = None
         self.notes: list[str] = []
 
     # -- what subclasses provide -----------------------------------------------------------
@@ -116,6 +120,7 @@ class Executor(ABC):
                 if on_event is not None:
                     on_event(JobEvent(index, kind, {**data, "attempt": starts[index]}))
 
+        self._absorb_now = absorb
         try:
             while todo or inflight:
                 while todo:
@@ -148,6 +153,7 @@ class Executor(ABC):
                     else:
                         yield Outcome(**common, value=payload)
         finally:
+            self._absorb_now = None
             if inflight:
                 self._cancel(list(inflight))
 

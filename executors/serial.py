@@ -32,7 +32,8 @@ class SerialExecutor(Executor):
         before = torch.get_num_threads()
         torch.set_num_threads(1)
         try:
-            self._results[tag[1]] = run_job(tag, job.fn, job.args, _ListChannel(self._pending),
+            channel = _ListChannel(self._pending, self)
+            self._results[tag[1]] = run_job(tag, job.fn, job.args, channel,
                                             stop=self._should_stop)
         finally:
             torch.set_num_threads(before)
@@ -52,10 +53,14 @@ class SerialExecutor(Executor):
 
 
 class _ListChannel:
-    """In-process channel of the serial executor."""
+    """In-process channel of the serial executor: a message is forwarded as it is sent
+    (the job runs inside `_submit`, before the shared loop would look again)."""
 
-    def __init__(self, sink: deque) -> None:
+    def __init__(self, sink: deque, owner: Executor) -> None:
         self._sink = sink
+        self._owner = owner
 
     def send(self, message: tuple) -> None:
         self._sink.append(message)
+        if self._owner._absorb_now is not None:
+            self._owner._absorb_now()

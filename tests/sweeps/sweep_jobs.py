@@ -78,3 +78,14 @@ def warm_up() -> None:
 
 def warmed_here() -> bool:
     return os.getpid() in WARMED
+
+
+SEEN_BY_SUBMITTER: list[str] = []
+
+
+def progress_seen_while_running(steps: int) -> int:
+    """Reports `steps` progress events, then says how many the submitter had seen."""
+    events = job_events()
+    for i in range(steps):
+        events.progress(i + 1, steps, f"step {i + 1}")
+    return len(SEEN_BY_SUBMITTER)

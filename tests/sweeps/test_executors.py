@@ -56,6 +56,19 @@ def test_prestarted_workers_have_warmed_up_before_the_first_job(name):
         assert map_jobs(executor, sweep_jobs.warmed_here, [()] * 4) == [True] * 4
 
 
+def test_serial_jobs_progress_reaches_the_submitter_while_the_job_runs():
+    class Seeing(Recorder):
+        def progress(self, done, total, label=""):
+            sweep_jobs.SEEN_BY_SUBMITTER.append(label)
+            super().progress(done, total, label)
+
+    sweep_jobs.SEEN_BY_SUBMITTER.clear()
+    seen, = map_jobs(make_executor("serial"), sweep_jobs.progress_seen_while_running, [(3,)],
+                     Seeing())
+    assert seen >= 2  # its first and last step (progress is throttled), before it returned
+    assert len(sweep_jobs.SEEN_BY_SUBMITTER) == seen + 1  # only "done" came after
+
+
 def test_map_jobs_names_each_job_by_its_label():
     events = Recorder()
     map_jobs(make_executor("serial"), sweep_jobs.report_progress, [(1,), (1,)], events,
