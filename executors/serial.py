@@ -15,8 +15,10 @@ from executors.jobs import (
 class SerialExecutor(Executor):
     """Runs jobs one after another in this process: the reference the others must match.
 
-    Uses one torch thread while it runs, as every pool worker does, so serial and
-    parallel runs of the same seed give the same numbers.
+    A job runs when the shared loop waits for it, one per wait, so each outcome is
+    yielded (and a sweep records its cell) as soon as that job ends, and a cancel is seen
+    between jobs. Uses one torch thread while a job runs, as every pool worker does, so
+    serial and parallel runs of the same seed give the same numbers.
     """
 
     name = "serial"
@@ -24,23 +26,29 @@ class SerialExecutor(Executor):
     def __init__(self, max_attempts: int = 1) -> None:
         super().__init__(workers=1, max_attempts=max_attempts)
         self._pending: deque[tuple] = deque()
+        self._queued: dict[int, tuple[list[int], Job]] = {}
         self._results: dict[int, tuple[bool, Any]] = {}
 
     def _submit(self, tag: list[int], job: Job) -> int:
-        import torch
-
-        before = torch.get_num_threads()
-        torch.set_num_threads(1)
-        try:
-            channel = _ListChannel(self._pending, self)
-            self._results[tag[1]] = run_job(tag, job.fn, job.args, channel,
-                                            stop=self._should_stop)
-        finally:
-            torch.set_num_threads(before)
+        self._queued[tag[1]] = (tag, job)
         return tag[1]
 
     def _wait(self, handles: list, timeout: float) -> list:
-        return handles
+        """Run the first queued job among `handles` (however long it takes)."""
+        handle = next(h for h in handles if h in self._queued or h in self._results)
+        if handle in self._queued:
+            import torch
+
+            tag, job = self._queued.pop(handle)
+            before = torch.get_num_threads()
+            torch.set_num_threads(1)
+            try:
+                self._results[handle] = run_job(tag, job.fn, job.args,
+                                                _ListChannel(self._pending, self),
+                                                stop=self._should_stop)
+            finally:
+                torch.set_num_threads(before)
+        return [handle]
 
     def _collect(self, handle: int) -> tuple[str, Any]:
         ok, payload = self._results.pop(handle)
@@ -51,10 +59,15 @@ class SerialExecutor(Executor):
         self._pending.clear()
         return out
 
+    def _cancel(self, handles: list) -> None:
+        for handle in handles:
+            self._queued.pop(handle, None)
+            self._results.pop(handle, None)
+
 
 class _ListChannel:
     """In-process channel of the serial executor: a message is forwarded as it is sent
-    (the job runs inside `_submit`, before the shared loop would look again)."""
+    (the job runs inside `_wait`, before the shared loop would look again)."""
 
     def __init__(self, sink: deque, owner: Executor) -> None:
         self._sink = sink

@@ -89,3 +89,11 @@ def progress_seen_while_running(steps: int) -> int:
     for i in range(steps):
         events.progress(i + 1, steps, f"step {i + 1}")
     return len(SEEN_BY_SUBMITTER)
+
+
+RAN: list[int] = []
+
+
+def note_run(x: int) -> int:
+    RAN.append(x)
+    return x

@@ -69,6 +69,16 @@ def test_serial_jobs_progress_reaches_the_submitter_while_the_job_runs():
     assert len(sweep_jobs.SEEN_BY_SUBMITTER) == seen + 1  # only "done" came after
 
 
+def test_serial_yields_each_outcome_before_it_starts_the_next_job():
+    """A sweep records a serial cell as it ends: Ctrl-C later loses none that finished."""
+    sweep_jobs.RAN.clear()
+    outcomes = make_executor("serial").run([Job(sweep_jobs.note_run, (i,)) for i in range(3)])
+    first = next(outcomes)
+    assert (first.value, sweep_jobs.RAN) == (0, [0])
+    outcomes.close()  # the others never run
+    assert sweep_jobs.RAN == [0]
+
+
 def test_map_jobs_names_each_job_by_its_label():
     events = Recorder()
     map_jobs(make_executor("serial"), sweep_jobs.report_progress, [(1,), (1,)], events,
