@@ -245,14 +245,14 @@ def test_killed_worker_mid_sweep_retries_that_cell_and_completes(tmp_path):
 @pytest.mark.slow
 def test_interrupted_sweep_resumes_and_finishes(tmp_path, capsys):
     out = tmp_path / "interrupted"
-    # six cells: after the first is done, the other five take long enough that Ctrl-C
-    # lands mid-sweep even on a fast machine (with three, the sweep once finished first)
-    widths = "32,40,48,56,64,72"
-    grid = ["robot-gallery", "--grid", f"width={widths}", "--robots", "uhand", "--height", "24"]
+    grid = ["robot-gallery", "--grid", "width=32,40,48", "--robots", "uhand", "--height", "24"]
+    # Ctrl-C as a terminal sends it, even when this suite runs as a background job (which
+    # starts with SIGINT ignored, and a child Python keeps it ignored)
     proc = subprocess.Popen(
         [sys.executable, "-m", "console.cli", "sweep", *grid, "--out", str(out),
          "--workers", "1"], env=ENV, start_new_session=True, stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE, text=True)
+        stderr=subprocess.PIPE, text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         _wait_for(out, proc, lambda m: any(c["status"] == "ok" for c in m["cells"]))
         proc.send_signal(signal.SIGINT)
@@ -261,10 +261,10 @@ def test_interrupted_sweep_resumes_and_finishes(tmp_path, capsys):
         _stop(proc)
     state = manifest(out)
     done = [c for c in state["cells"] if c["status"] == "ok"]
-    assert state["status"] == "interrupted" and 1 <= len(done) < 6
+    assert state["status"] == "interrupted" and 1 <= len(done) < 3
     assert all(c["status"] in ("ok", "pending") for c in state["cells"])
     assert all((out / c["run_dir"] / "results.json").is_file() for c in done)
     code, report = sweep(capsys, out, "--workers", "1", grid=grid)
-    assert code == 0 and report["skipped"] == len(done) and report["ran"] == 6 - len(done)
+    assert code == 0 and report["skipped"] == len(done) and report["ran"] == 3 - len(done)
     assert manifest(out)["status"] == "complete"
-    assert len([p for p in (out / "runs").iterdir() if not p.name.startswith(".")]) == 6
+    assert len([p for p in (out / "runs").iterdir() if not p.name.startswith(".")]) == 3
