@@ -32,8 +32,7 @@ class Execution:
     `executor` names a registered executor; `address` is a Dask scheduler (empty: start a
     LocalCluster); `workers` sizes the pool or LocalCluster (0: one per core; a resolved
     serial execution says 1, the process it runs in). `requested` is set only by
-    `resolved()`: what was asked for when it chose
-    another executor (`auto`).
+    `resolved()`: what was asked for when it chose another executor (`auto`).
     """
 
     executor: str = "serial"
@@ -55,8 +54,8 @@ class Execution:
         the run's start), so results.json says what ran, not what was asked: `auto`
         becomes `local` with its pool size or `serial`, by the cores free now (see
         `executors.auto`); a pool or LocalCluster of 0 workers gets the core count, serial
-        always 1. A
-        resolved execution resolves to itself, and makes the same executor every time."""
+        always 1. A resolved execution resolves to itself, and makes the same executor
+        every time."""
         if self.executor == "auto":
             from executors.auto import pool_size
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 from executors.base import Executor
@@ -34,8 +35,9 @@ class SerialExecutor(Executor):
         return tag[1]
 
     def _wait(self, handles: list, timeout: float) -> list:
-        """Run the first queued job among `handles` (however long it takes)."""
-        handle = next(h for h in handles if h in self._queued or h in self._results)
+        """Run the oldest job still in flight, if it has not run yet (however long it
+        takes); it is done either way."""
+        handle = handles[0]
         if handle in self._queued:
             import torch
 
@@ -44,7 +46,7 @@ class SerialExecutor(Executor):
             torch.set_num_threads(1)
             try:
                 self._results[handle] = run_job(tag, job.fn, job.args,
-                                                _ListChannel(self._pending, self),
+                                                _ListChannel(self._pending, self._absorb_now),
                                                 stop=self._should_stop)
             finally:
                 torch.set_num_threads(before)
@@ -69,11 +71,11 @@ class _ListChannel:
     """In-process channel of the serial executor: a message is forwarded as it is sent
     (the job runs inside `_wait`, before the shared loop would look again)."""
 
-    def __init__(self, sink: deque, owner: Executor) -> None:
+    def __init__(self, sink: deque, forward: Callable[[], None] | None) -> None:
         self._sink = sink
-        self._owner = owner
+        self._forward = forward
 
     def send(self, message: tuple) -> None:
         self._sink.append(message)
-        if self._owner._absorb_now is not None:
-            self._owner._absorb_now()
+        if self._forward is not None:
+            self._forward()

@@ -11,32 +11,28 @@ import pytest
 os.environ.setdefault("MUJOCO_GL", "egl")
 
 
-@pytest.fixture(scope="session")
-def data_dir() -> Path:
-    """`HRI_DATA_DIR`, or `../shared/data` beside the repo; required when HRI_REQUIRE_DATA=1.
-
-    Locally a missing folder skips the data tests; in CI (`.ci/run` sets HRI_REQUIRE_DATA)
-    it fails them, so they are never skipped silently there.
-    """
-    value = os.environ.get("HRI_DATA_DIR")
-    path = Path(value) if value else Path(__file__).resolve().parents[2] / "shared" / "data"
+def _shared_folder(variable: str, parts: tuple[str, ...], what: str) -> Path:
+    """`variable`, or `../shared/<parts>` beside the repository, read where it is (never
+    copied). Missing: the test is skipped locally and failed in CI (`.ci/run` sets
+    HRI_REQUIRE_DATA=1), so no data test is ever skipped silently there."""
+    value = os.environ.get(variable)
+    path = Path(value) if value else Path(__file__).resolve().parents[2].joinpath(
+        "shared", *parts)
     if not path.is_dir():
         if os.environ.get("HRI_REQUIRE_DATA") == "1":
-            pytest.fail(f"HRI_REQUIRE_DATA=1 but the data folder {path} is missing")
-        pytest.skip(f"real recordings not found at {path} (set HRI_DATA_DIR)")
+            pytest.fail(f"HRI_REQUIRE_DATA=1 but the {what} folder {path} is missing")
+        pytest.skip(f"{what} not found at {path} (set {variable})")
     return path
+
+
+@pytest.fixture(scope="session")
+def data_dir() -> Path:
+    """The real recordings: `HRI_DATA_DIR` or `../shared/data`."""
+    return _shared_folder("HRI_DATA_DIR", ("data",), "real recordings")
 
 
 @pytest.fixture(scope="session")
 def fixtures_dir() -> Path:
-    """The real device artefacts, read where they are, never copied: `HRI_FIXTURES_DIR`,
-    or `../shared/fixtures/real-formats` beside the repository; skipped when missing
-    locally, failed in CI (`HRI_REQUIRE_DATA=1`)."""
-    value = os.environ.get("HRI_FIXTURES_DIR")
-    path = Path(value) if value else \
-        Path(__file__).resolve().parents[2] / "shared" / "fixtures" / "real-formats"
-    if not path.is_dir():
-        if os.environ.get("HRI_REQUIRE_DATA") == "1":
-            pytest.fail(f"HRI_REQUIRE_DATA=1 but the fixtures folder {path} is missing")
-        pytest.skip(f"real-format fixtures not found at {path} (set HRI_FIXTURES_DIR)")
-    return path
+    """The real device artefacts: `HRI_FIXTURES_DIR` or `../shared/fixtures/real-formats`."""
+    return _shared_folder("HRI_FIXTURES_DIR", ("fixtures", "real-formats"),
+                          "real-format fixtures")
