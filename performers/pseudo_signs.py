@@ -44,11 +44,17 @@ def sign_distance(a: np.ndarray, b: np.ndarray) -> float:
     """Distance of two sign profiles: the root mean over phase of the squared Euclidean
     distance of their features, minimised over a small time shift (±1/8 of the sign), so
     the same movement half a beat later is not a new sign."""
+    return float(sign_distances(a, b[None])[0])
+
+
+def sign_distances(a: np.ndarray, others: np.ndarray) -> np.ndarray:
+    """`sign_distance` from profile `a` to each of `others` (k × SAMPLES × 14) at once:
+    the vocabulary's draw compares every candidate with every sign kept so far."""
     shift = SAMPLES // 8
-    best = np.inf
+    best = np.full(len(others), np.inf)
     for k in range(-shift, shift + 1):
-        x, y = (a[k:], b[:len(b) - k]) if k >= 0 else (a[:k], b[-k:])
-        best = min(best, float(np.sqrt(np.mean(np.sum((x - y) ** 2, axis=1)))))
+        x, y = (a[k:], others[:, :SAMPLES - k]) if k >= 0 else (a[:k], others[:, -k:])
+        best = np.minimum(best, np.sqrt(np.mean(np.sum((x - y) ** 2, axis=2), axis=1)))
     return best
 
 
@@ -88,7 +94,8 @@ def pseudo_signs(count: int, seed: int = 0, min_distance: float = MIN_DISTANCE,
     ValueError when the alphabets cannot give that many at that distance."""
     rng = np.random.default_rng([seed, 7919])
     kept: list[Sign] = []
-    profiles = [sign_profile(s) for s in reference]
+    profiles = np.stack([sign_profile(s) for s in reference]) if reference else np.zeros(
+        (0, SAMPLES, 14))
     tries = 0
     while len(kept) < count:
         tries += 1
@@ -96,9 +103,9 @@ def pseudo_signs(count: int, seed: int = 0, min_distance: float = MIN_DISTANCE,
             raise ValueError(f"only {len(kept)} pseudo-signs at distance ≥ {min_distance}")
         candidate = _draw(rng, f"X{len(kept) + 1:03d}")
         profile = sign_profile(candidate)
-        if all(sign_distance(profile, p) >= min_distance for p in profiles):
+        if (sign_distances(profile, profiles) >= min_distance).all():
             kept.append(candidate)
-            profiles.append(profile)
+            profiles = np.concatenate([profiles, profile[None]])
     return tuple(kept)
 
 

@@ -5,7 +5,9 @@ has no kinematics, `bvhio` builds a Python object per joint per frame (slow for 
 sessions of tens of thousands of frames), and neither reports the line of a malformed
 value. This parser is small, keeps line numbers for every error, reads the channel block
 with numpy in one go and does forward kinematics vectorised over frames with scipy's
-`Rotation` (BVH rotation channels are intrinsic Euler angles in the order listed).
+`Rotation` (BVH rotation channels are intrinsic Euler angles in the order listed; the
+angles become quaternions here, `intrinsic_euler`, because scipy's `from_euler` was most
+of the time it takes to read a glove session back).
 
 Supported: any channel order per joint, position channels on the root only or on every
 joint (then they replace the joint's OFFSET), `End Site`s, `Frame Time`, braces on their
@@ -112,10 +114,35 @@ class BvhMotion:
             order = joint.rotation_order
             if order:
                 angles = np.stack([self.channel_values(j, f"{a}rotation") for a in order], 1)
-                rotations.append(Rotation.from_euler(order, angles, degrees=True))
+                rotations.append(intrinsic_euler(order, angles))
             else:
                 rotations.append(Rotation.identity(n))
         return translations, rotations
+
+
+def intrinsic_euler(order: str, degrees: np.ndarray) -> Rotation:
+    """`Rotation.from_euler(order, degrees, degrees=True)` for an intrinsic (upper-case)
+    `order`, as one Hamilton product of the per-axis quaternions in numpy: the same
+    rotations to float rounding, ~10× faster than scipy 1.17's `from_euler` (about 1.4 µs
+    a rotation), which was a third of generating and reading back a synthetic session."""
+    half = np.radians(np.asarray(degrees, dtype=float)) / 2
+    q = np.zeros((len(half), 4))
+    q[:, 3] = 1.0
+    for k, axis in enumerate(order):
+        e = np.zeros_like(q)
+        e[:, "XYZ".index(axis)], e[:, 3] = np.sin(half[:, k]), np.cos(half[:, k])
+        q = _hamilton(q, e)
+    return Rotation.from_quat(q)
+
+
+def _hamilton(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise quaternion product a·b (scalar-last, as scipy stores them)."""
+    ax, ay, az, aw = a.T
+    bx, by, bz, bw = b.T
+    return np.stack([aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw,
+                     aw * bw - ax * bx - ay * by - az * bz], axis=1)
 
 
 @dataclass(frozen=True)

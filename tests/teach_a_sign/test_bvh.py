@@ -7,7 +7,15 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from common.errors import UserError
-from sensors.bvh import BvhJoint, BvhMotion, format_bvh, forward_kinematics, parse_bvh, read_bvh
+from sensors.bvh import (
+    BvhJoint,
+    BvhMotion,
+    format_bvh,
+    forward_kinematics,
+    intrinsic_euler,
+    parse_bvh,
+    read_bvh,
+)
 
 TWO_BONES = """HIERARCHY
 ROOT Hips
@@ -44,6 +52,15 @@ def test_forward_kinematics_matches_hand_computed_values() -> None:
         "x", 90, degrees=True)
     got = pose.rotation("Arm")[1]
     assert (got * expected.inv()).magnitude() < 1e-9
+
+
+@pytest.mark.parametrize("order", ["ZXY", "XYZ", "YZX", "ZYX"])
+def test_euler_angles_become_the_rotations_scipy_gives(order) -> None:
+    angles = np.random.default_rng(0).uniform(-180, 180, (500, 3))
+    angles[:3] = [[90, 0, 0], [0, 90, 0], [30, -90, 45]]  # axes alone and gimbal lock
+    ours, theirs = intrinsic_euler(order, angles), Rotation.from_euler(order, angles,
+                                                                       degrees=True)
+    np.testing.assert_allclose(ours.as_matrix(), theirs.as_matrix(), atol=1e-12)
 
 
 def test_channel_order_is_respected() -> None:
