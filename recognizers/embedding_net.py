@@ -16,7 +16,8 @@ from recognizers.state_image import COLUMNS, ROWS
 
 
 class StateImageNet(nn.Module):
-    """State image (batch × 12 × 50) → embedding (batch × `embedding_dim`)."""
+    """State image (batch × rows × 50; 12 rows, 24 with their rates of change) →
+    embedding (batch × `embedding_dim`)."""
 
     def __init__(self, width: int = 32, embedding_dim: int = 512, rows: int = ROWS,
                  columns: int = COLUMNS) -> None:

@@ -35,6 +35,16 @@ def state_image(series: np.ndarray, columns: int = COLUMNS) -> np.ndarray:
         np.float32)
 
 
+def time_derivative(images: np.ndarray) -> np.ndarray:
+    """(n, rows, columns) → each row's rate of change per sign duration (central
+    differences). A sign's movement — a shake, a twist, a finger bending — is a small
+    ripple on a position that varies more between people than the ripple does; its rate
+    of change is large wherever the movement is, and, taken per duration, the same
+    whether the sign was made fast or slowly."""
+    images = np.asarray(images, dtype=np.float32)
+    return (np.gradient(images, axis=2) * (images.shape[2] - 1)).astype(np.float32)
+
+
 def state_image_rgb(image: np.ndarray, scale: int = 8) -> np.ndarray:
     """A state image as uint8[h, w, 3] grey levels (dark = low), each cell `scale` pixels,
     with a thin line between the location, orientation and handshape blocks."""

@@ -14,6 +14,11 @@ gradient, about half the convolutions. `precision = "bfloat16"` trains under
 where the CPU has those instructions and float32 elsewhere. Embeddings given to callers
 (`transform`, the gallery) are always float32 computations.
 
+`derivatives = True` feeds the net each state image with its rows' rate of change
+(`state_image.time_derivative`) stacked below it, 24 × 50: on signs the net never trained
+on, told apart across people, that is what carries a shake or a twist (strict-unseen
+16-way 0.82 → 0.92 at the quick budget). Callers still give 12 × 50 state images.
+
 `transform` gives 512-d embeddings; `predict` is 1-NN by d(x, y) against the fitted data,
 so a sign taught once is recognised by comparing embeddings.
 """
@@ -37,7 +42,7 @@ from common.params import check_ranges
 from common.ranges import AT_LEAST_ONE, NON_NEGATIVE, POSITIVE, Range
 from recognizers.embedding_net import StateImageNet, triplet_loss
 from recognizers.metrics import cosine_distances
-from recognizers.state_image import COLUMNS, ROWS
+from recognizers.state_image import COLUMNS, ROWS, time_derivative
 
 PRECISIONS = ("auto", "float32", "bfloat16")
 
@@ -104,7 +109,8 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
                  max_epochs: int = 200, lr_patience: int = 4, lr_factor: float = 0.2,
                  stop_patience: int = 10, validation_fraction: float = 0.2,
                  negative_pool: int = 0, anchor_repeats: int = 1, seed: int = 0,
-                 precision: Literal["auto", "float32", "bfloat16"] = "auto") -> None:
+                 precision: Literal["auto", "float32", "bfloat16"] = "auto",
+                 derivatives: bool = False) -> None:
         self.width = width
         self.embedding_dim = embedding_dim
         self.margin = margin
@@ -120,6 +126,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         self.anchor_repeats = anchor_repeats
         self.seed = seed
         self.precision = precision
+        self.derivatives = derivatives
 
     def __sklearn_tags__(self) -> Tags:
         tags = super().__sklearn_tags__()
@@ -165,8 +172,9 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         torch.manual_seed(self.seed)
         rng = np.random.default_rng(self.seed)
         self.classes_ = np.unique(y)
-        self.mean_ = X.mean(axis=(0, 2)).astype(np.float32)
-        self.std_ = (X.std(axis=(0, 2)) + 1e-3).astype(np.float32)
+        inputs = self._inputs(X)
+        self.mean_ = inputs.mean(axis=(0, 2)).astype(np.float32)
+        self.std_ = (inputs.std(axis=(0, 2)) + 1e-3).astype(np.float32)
         self.model_ = self._network()
         optimizer = torch.optim.SGD(self.model_.parameters(), lr=self.learning_rate,
                                     momentum=self.momentum)
@@ -234,9 +242,18 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         epoch takes 0.83× the time of the default layout in float32 and 0.67× in bfloat16,
         embedding 380 images 0.51× (`benchmarks/teach_a_sign.py`); results agree with the
         default layout to ~1e-7 and are bit-identical run to run."""
-        return StateImageNet(self.width, self.embedding_dim).to(memory_format=torch.channels_last)
+        rows = ROWS * (2 if self.derivatives else 1)
+        return StateImageNet(self.width, self.embedding_dim, rows).to(
+            memory_format=torch.channels_last)
+
+    def _inputs(self, X: np.ndarray) -> np.ndarray:
+        """What the net reads of 12 × 50 state images: them, or with their rows' rates of
+        change below (`derivatives`)."""
+        return np.concatenate([X, time_derivative(X)], axis=1) if self.derivatives else X
 
     def _tensor(self, X: np.ndarray) -> torch.Tensor:
+        """Net input, standardised row by row with the training statistics."""
+        X = self._inputs(X)
         return torch.from_numpy((X - self.mean_[None, :, None]) / self.std_[None, :, None])
 
     def _embed(self, t: torch.Tensor, autocast: bool = False) -> np.ndarray:

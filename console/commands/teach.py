@@ -3,7 +3,7 @@
 The robot's memory is a sign library file (SQLite, `--library`, default `signs.db`). A new
 library takes its embedder from `--model` (a `cnn.safetensors` from a teach-a-sign run,
 with `--threshold` from that run's `open_set.threshold`) or, without one, trains the
-small default embedder on synthetic performers first (about a minute, deterministic).
+small default embedder on synthetic performers first (a few minutes, deterministic).
 """
 
 from __future__ import annotations

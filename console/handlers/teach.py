@@ -4,7 +4,7 @@ The robot's memory is a sign library file (SQLite, `--library`, default `signs.d
 library takes its embedder from `--model` (a `cnn.safetensors` from a teach-a-sign run,
 with `--threshold` from that run's `open_set.threshold`) or, without one, trains the
 scenario's embedder spec (`--preset`, default `quick`; `--set embedder.width=16`...) on
-synthetic performers first (about a minute for the quick preset, deterministic).
+synthetic performers first (a few minutes for the quick preset, deterministic).
 """
 
 from __future__ import annotations
@@ -66,7 +66,7 @@ def _library_model(library: SignLibrary, args: argparse.Namespace):
                                           args.threshold), spec)
     spec = _embedder_spec(args)
     print(f"hri: new library: training the {args.preset} preset's embedder ({spec.name}; "
-          "about a minute)", file=sys.stderr)
+          "a few minutes, once: then it is cached)", file=sys.stderr)
     return library_embedder(library, spec=spec)
 
 

@@ -92,7 +92,7 @@ class TeachASignConfig:
 QUICK = {"performers": 6, "vocabulary": 200, "folds": 4, "strict_folds": 1, "performer_folds": 1,
          "rounds": 300, "eval_repeats": 2, "dtw_step": 3, "episodes": 3,
          "embedder.width": 8, "embedder.learning_rate": 0.05, "embedder.anchor_repeats": 3,
-         "embedder.max_epochs": 40, "embedder.negative_pool": 8}
+         "embedder.max_epochs": 40, "embedder.negative_pool": 8, "embedder.derivatives": True}
 # the paper's budget, spelled out: hours on 2 CPU cores (negative_pool 8: each triplet's
 # negative is the hardest of 8 drawn, as this scenario has always trained)
 PAPER = {"performers": 12, "repeats": 3, "folds": 16, "rounds": 1000, "eval_repeats": 4,
@@ -103,11 +103,13 @@ PAPER = {"performers": 12, "repeats": 3, "folds": 16, "rounds": 1000, "eval_repe
 #: fields a run on the Auslan recordings does not read
 SYNTHETIC_ONLY = ("performers", "vocabulary", "folds", "strict_folds", "performer_folds")
 # the real glove across days: quick's budget with the width 95 real classes need and one
-# drifted copy of each training demonstration (cross-session 4-way 0.97, 16-way 0.92)
+# drifted copy of each training demonstration (cross-session 4-way 0.97, 16-way 0.92);
+# without the rates of change, which double an epoch's cost and add 0.4 points on Auslan
 AUSLAN = {**{k: v for k, v in QUICK.items() if k not in SYNTHETIC_ONLY}, "dataset": "auslan",
-          "embedder.width": 16, "augment": 1}
+          "embedder.width": 16, "augment": 1, "embedder.derivatives": False}
 PRESETS = {"quick": QUICK, "paper": PAPER, "auslan": AUSLAN}
-PRESET_HELP = {"quick": "6 performers, 4 folds, a width-8 CNN for 40 epochs: minutes",
+PRESET_HELP = {"quick": "6 performers, 4 folds, a width-8 CNN on state images and their "
+                         "rates of change for 40 epochs: minutes",
                "paper": "the paper's budget (16 folds, 200 epochs, SGD 0.001): hours",
                "auslan": "the Auslan recordings, a width-16 CNN, one drifted copy per "
                          "training demonstration: holds across days (about 4 minutes)"}

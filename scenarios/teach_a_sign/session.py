@@ -79,7 +79,7 @@ def demonstration(source: DemoSource):
 
 
 def library_model(library, config: TeachConfig):
-    """The library's embedder; a new library gets `config.embedder` (about a minute)."""
+    """The library's embedder; a new library gets `config.embedder` (a few minutes, once)."""
     from scenarios.teach_a_sign.embedder import library_embedder
 
     return library_embedder(library, spec=config.embedder)

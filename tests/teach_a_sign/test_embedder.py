@@ -54,6 +54,20 @@ def test_training_is_deterministic_and_checkpoints_round_trip(tmp_path) -> None:
     assert loaded.width == 4
 
 
+def test_rates_of_change_as_rows_below_the_image_and_in_the_checkpoint(tmp_path) -> None:
+    X, y = TripletCNN.example_data(1)
+    model = TripletCNN(width=4, max_epochs=2, learning_rate=0.05, derivatives=True).fit(X, y)
+    assert model.mean_.shape == (24,)  # the image's 12 rows, then their 12 rates
+    first = model.model_.features[0]
+    assert first(torch.zeros(1, 1, 24, 50)).shape[2] == 24
+    loaded = TripletCNN.load(model.save(tmp_path / "cnn.safetensors"))
+    assert loaded.derivatives
+    np.testing.assert_allclose(loaded.transform(X), model.transform(X), atol=1e-6)
+    plain = TripletCNN(width=4, max_epochs=2, learning_rate=0.05).fit(X, y)
+    assert plain.mean_.shape == (12,) and not TripletCNN.load(
+        plain.save(tmp_path / "plain.safetensors")).derivatives
+
+
 def test_training_lowers_the_loss_and_the_lr_schedule_follows_the_paper() -> None:
     X, y = TripletCNN.example_data(0)
     model = TripletCNN(width=4, max_epochs=30, learning_rate=0.05, lr_patience=1,

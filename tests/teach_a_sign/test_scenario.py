@@ -54,7 +54,9 @@ def test_protocol_end_to_end_is_deterministic_and_complete() -> None:
 
 @pytest.mark.slow
 def test_quick_preset_cnn_beats_both_baselines_and_robot_performs() -> None:
-    result, _ = _run("quick")
+    # on a pool of 2 (the numbers of a serial run, see the test above), so the folds
+    # overlap the pseudo-sign training, which half the preset's vocabulary keeps short
+    result, _ = _run("quick", Execution("local", workers=2), vocabulary=100)
     m = result.metrics
     for n in (4, 16):
         assert m[f"cnn.test.{n}way"] > m[f"dtw.test.{n}way"], n
@@ -68,7 +70,7 @@ def test_quick_preset_cnn_beats_both_baselines_and_robot_performs() -> None:
             for baseline in ("dtw", "raw"):
                 assert m[f"{prefix}.cnn.{n}way"] >= m[f"{prefix}.{baseline}.{n}way"] + 0.05
     # one-shot episodes with that network: every person teaches 3 signs, the others show
-    # them, everyone shows the untaught ones (seed 0: 0.89 / 0.74; the threshold is the
+    # them, everyone shows the untaught ones (seed 0: 0.77 / 0.91; the threshold is the
     # 90 %-recall cut of held-out pseudo-signs, see unseen.open_set_threshold)
     assert m["episodes.recognised"] >= 0.6
     assert m["episodes.unknown_rejected"] >= 0.6

@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation
 
 from common.errors import UserError
 from recognizers.hand_track import PALM_REFERENCE, continuous_quaternions
-from recognizers.state_image import state_image, state_image_rgb
+from recognizers.state_image import state_image, state_image_rgb, time_derivative
 from scenarios.teach_a_sign.data import synthetic_demos
 
 
@@ -53,6 +53,23 @@ def test_resampling_keeps_endpoints() -> None:
     assert image.shape == (12, 50)
     np.testing.assert_allclose(image[:, 0], 0, atol=1e-6)
     np.testing.assert_allclose(image[:, -1], 1, atol=1e-6)
+
+
+def test_rates_of_change_are_per_sign_duration_whatever_the_speed() -> None:
+    # the same shake made in 60 and in 150 frames: the same rates; a still row has none
+    def shake(frames: int) -> np.ndarray:
+        u = np.linspace(0, 1, frames)
+        series = np.zeros((frames, 12))
+        series[:, 0] = 0.1 * np.sin(2 * np.pi * 3 * u)  # 3 cycles of a 0.1 shake
+        series[:, 7] = u  # a finger bending steadily through the sign
+        return time_derivative(state_image(series)[None])[0]
+
+    fast, slow = shake(60), shake(150)
+    np.testing.assert_allclose(fast, slow, atol=0.05)  # resampling 60 vs 150 frames
+    np.testing.assert_allclose(fast[7], 1.0, atol=1e-4)  # one full bend per sign
+    assert np.abs(fast[1:7]).max() == 0 and fast.shape == (12, 50)
+    peak = 0.1 * 2 * np.pi * 3  # the shake's fastest rate, per sign duration
+    assert 0.85 * peak < np.abs(fast[0]).max() <= 1.01 * peak
 
 
 @pytest.mark.parametrize("bad", [np.zeros((10, 11)), np.zeros((1, 12)),

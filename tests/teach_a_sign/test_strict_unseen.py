@@ -34,14 +34,20 @@ def test_cnn_beats_both_baselines_on_signs_it_never_trained_on() -> None:
     assert not trained & set(demos.classes)  # no paper sign in training
     assert not trained & set(vocabulary.demos.labels[vocabulary.val].tolist())
     baselines = baseline_distances(demos, ["dtw-1nn", "raw-1nn"], 3)
-    model = train_fold(*unseen_job(vocabulary, preset_embedder().build(seed=0)))
-    result = score_strict_unseen(model, demos, baselines, "cnn", (4, 16), 300, 1, 0)
-    stats = summary(result.rows, PROTOCOL)
+    stats = {}
+    for derivatives in (True, False):  # the preset's net input, then the plain image
+        spec = preset_embedder().build(seed=0).set_params(derivatives=derivatives)
+        model = train_fold(*unseen_job(vocabulary, spec))
+        result = score_strict_unseen(model, demos, baselines, "cnn", (4, 16), 300, 1, 0)
+        stats[derivatives] = summary(result.rows, PROTOCOL)
     for group in ("test", "performer"):  # any pair; taught by one, shown by another
         for n in (4, 16):
-            cnn = stats[("cnn", group, n)][0]
-            assert cnn > stats[("dtw", group, n)][0] + 0.02, (group, n)
-            assert cnn > stats[("raw", group, n)][0] + 0.02, (group, n)
+            cnn = stats[True][("cnn", group, n)][0]
+            assert cnn > stats[True][("dtw", group, n)][0] + 0.02, (group, n)
+            assert cnn > stats[True][("raw", group, n)][0] + 0.02, (group, n)
+        # the rows' rates of change are what tells the unseen signs apart (seed 0: 16-way
+        # 0.84 vs 0.78 any pair, 0.85 vs 0.78 by performer)
+        assert cnn > stats[False][("cnn", group, 16)][0] + 0.03, group
 
 
 def test_default_embedder_is_trained_once_then_loaded_from_the_cache(tmp_path,
