@@ -180,7 +180,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
                                     momentum=self.momentum)
         scheduler = torch.optim.lr_scheduler.ReduceLROnPlateau(
             optimizer, factor=self.lr_factor, patience=self.lr_patience)
-        tx, tv = self._tensor(X), self._tensor(X_val)
+        tx, tv = self._standardised(inputs), self._tensor(X_val)
         best, best_state, waited = np.inf, None, 0
         self.history_: dict[str, list[float]] = {"train_loss": [], "val_loss": [], "lr": []}
         classes, val_classes = _class_members(y), _class_members(y_val)
@@ -252,9 +252,11 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         return np.concatenate([X, time_derivative(X)], axis=1) if self.derivatives else X
 
     def _tensor(self, X: np.ndarray) -> torch.Tensor:
+        return self._standardised(self._inputs(X))
+
+    def _standardised(self, inputs: np.ndarray) -> torch.Tensor:
         """Net input, standardised row by row with the training statistics."""
-        X = self._inputs(X)
-        return torch.from_numpy((X - self.mean_[None, :, None]) / self.std_[None, :, None])
+        return torch.from_numpy((inputs - self.mean_[None, :, None]) / self.std_[None, :, None])
 
     def _embed(self, t: torch.Tensor, autocast: bool = False) -> np.ndarray:
         """Embeddings of `t` in eval mode; `autocast` (mining and validation during fit)
