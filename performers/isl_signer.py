@@ -122,7 +122,7 @@ def _base_pose(robot: Robot, gesture: Gesture) -> np.ndarray:
 # the right hand's reachable frontal plane, sampled for the inverse kinematics table
 GRID_LATERAL = np.arange(-0.42, 0.3201, 0.025)
 GRID_UP = np.arange(-0.30, 0.3001, 0.025)
-IK_TABLE_VERSION = 1  # bump when the signer's arms, CHEST or the weights change
+IK_TABLE_VERSION = 2  # bump when the signer's arms, CHEST, the weights or the kinematics change
 
 
 @cache

@@ -8,7 +8,7 @@ import pytest
 import engines
 from common.errors import UserError
 from robots import get_robot, motion_csv, names
-from robots.kinematics import forward
+from robots.kinematics import axis_rotation, forward
 from robots.trajectory import Trajectory
 
 
@@ -50,6 +50,19 @@ def test_numpy_kinematics_agrees_with_mujoco(name):
         engine.reset(q)
         for link, T in ours.items():
             assert np.allclose(engine.data.body(link).xpos, T[:3, 3], atol=1e-6), link
+
+
+def test_axis_rotation_is_scipys_rotation_vector():
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        axis, angle = rng.normal(size=3), rng.uniform(-np.pi, np.pi)
+        expected = Rotation.from_rotvec(axis / np.linalg.norm(axis) * angle).as_matrix()
+        R = axis_rotation(tuple(axis), angle)
+        np.testing.assert_allclose(R[:3, :3], expected, atol=1e-12)
+        np.testing.assert_array_equal(R[3], [0, 0, 0, 1])
+        np.testing.assert_array_equal(R[:3, 3], 0)
 
 
 def test_bad_names_list_the_choices():
