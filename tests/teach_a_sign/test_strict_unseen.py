@@ -8,6 +8,7 @@ import torch
 
 import scenarios.teach_a_sign.embedder as embedder_module
 from common.errors import UserError
+from executors import Execution, map_jobs
 from recognizers.metrics import cosine_distances
 from scenarios.components import Component
 from scenarios.teach_a_sign.data import synthetic_demos
@@ -34,12 +35,14 @@ def test_cnn_beats_both_baselines_on_signs_it_never_trained_on() -> None:
     assert not trained & set(demos.classes)  # no paper sign in training
     assert not trained & set(vocabulary.demos.labels[vocabulary.val].tolist())
     baselines = baseline_distances(demos, ["dtw-1nn", "raw-1nn"], 3)
-    stats = {}
-    for derivatives in (True, False):  # the preset's net input, then the plain image
-        spec = preset_embedder().build(seed=0).set_params(derivatives=derivatives)
-        model = train_fold(*unseen_job(vocabulary, spec))
-        result = score_strict_unseen(model, demos, baselines, "cnn", (4, 16), 300, 1, 0)
-        stats[derivatives] = summary(result.rows, PROTOCOL)
+    both = (True, False)  # the preset's net input, then the plain image
+    jobs = [unseen_job(vocabulary, preset_embedder().build(seed=0).set_params(
+        derivatives=derivatives)) for derivatives in both]
+    with Execution("local", workers=2).make() as executor:  # the two trainings side by side
+        models = map_jobs(executor, train_fold, jobs)
+    stats = {derivatives: summary(score_strict_unseen(
+        model, demos, baselines, "cnn", (4, 16), 300, 1, 0).rows, PROTOCOL)
+        for derivatives, model in zip(both, models, strict=True)}
     for group in ("test", "performer"):  # any pair; taught by one, shown by another
         for n in (4, 16):
             cnn = stats[True][("cnn", group, n)][0]
