@@ -5,7 +5,8 @@ Both are built by `fit_model` from an `IslActConfig` (its features and its `clas
 component), and the model folder records that config, so a model says what trained it
 and the interactive path has no trainer with settings of its own. The default model is
 the `quick` preset's: the same videos, features and classifier as
-`hri run isl-act --preset quick`, so it equals that run's `model/` folder.
+`hri run isl-act --preset quick`, so it equals that run's `model/` folder, and such a run
+keeps its model as the default one when none is kept yet.
 """
 
 from __future__ import annotations
@@ -64,6 +65,24 @@ def default_model(progress: Progress | None = None) -> IslModel:
     motions, _ = set_motion(videos, config.features(), progress)
     X = histograms(motions, config.bins, config.min_magnitude)
     model = fit_model(config, X, videos.labels, videos.frame_size)
+    _store(model, folder)
+    return model
+
+
+def keep_default_model(config: IslActConfig, model: IslModel) -> bool:
+    """Keep a run's `model` as the default model when the run's config is the default
+    model's (`hri run isl-act --preset quick`) and none is kept yet, so `hri classify`
+    uses it without computing every video's motion again; whether `config` is that one."""
+    if config_to_dict(config) != config_to_dict(default_model_config()):
+        return False
+    folder = default_model_folder(config)
+    if not folder.is_dir():
+        _store(model, folder)
+    return True
+
+
+def _store(model: IslModel, folder: Path) -> None:
+    """Save `model` as `folder`, atomically (a half-written model is never found)."""
     folder.parent.mkdir(parents=True, exist_ok=True)
     partial = Path(tempfile.mkdtemp(prefix=f".{folder.name}-", dir=folder.parent))
     try:
@@ -74,8 +93,8 @@ def default_model(progress: Progress | None = None) -> IslModel:
             raise
     finally:
         shutil.rmtree(partial, ignore_errors=True)
-    return model
 
 
 __all__ = ["DEFAULT_MODEL_PRESET", "IslModel", "default_model", "default_model_config",
-           "default_model_folder", "describe_model", "fit_model", "load_model"]
+           "default_model_folder", "describe_model", "fit_model", "keep_default_model",
+           "load_model"]

@@ -26,7 +26,7 @@ from scenarios.isl_act import evaluation as ev
 from scenarios.isl_act.config import BIN_COUNTS, PRESET_HELP, PRESETS, IslActConfig
 from scenarios.isl_act.data import VideoSet, histograms, set_motion, synthetic_set, user_set
 from scenarios.isl_act.lookup import load_lookup, perform_action
-from scenarios.isl_act.model import fit_model
+from scenarios.isl_act.model import fit_model, keep_default_model
 from scenarios.result import Result
 from scenarios.spec import Scenario
 
@@ -81,6 +81,8 @@ def run(config: IslActConfig, events: Events,
         events.figure(name, figure)
     model = fit_model(config, X, videos.labels, videos.frame_size)
     result.files.update({f"model/{k}": v for k, v in model.to_files().items()})
+    if keep_default_model(config, model):
+        events.log("kept as the default model of `hri classify`")
     _demo(config, videos, X, pred, lookup, result, events)
     events.log(f"accuracy {result.metrics['accuracy']:.3f} ({config.bins} bins, "
                f"{config.flow}, {main}); the paper reports about 0.90")

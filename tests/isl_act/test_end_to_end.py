@@ -9,16 +9,23 @@ import numpy as np
 import pytest
 
 import scenarios
+import scenarios.isl_act.model as model_module
 from console.cli import main
 from engines import make_engine
 from performers.isl_gestures import gesture
 from performers.isl_signer import SIGNER, make_performers, perform
 from recognizers.isl_model import load_model
 from robots import get_robot
-from scenarios.config import config_to_dict
+from scenarios.config import build_config, config_to_dict
 from scenarios.events import Recorder
-from scenarios.isl_act.data import synthetic_set
-from scenarios.isl_act.model import default_model, default_model_folder
+from scenarios.isl_act.config import PRESETS, IslActConfig
+from scenarios.isl_act.data import histograms, set_motion, synthetic_set
+from scenarios.isl_act.model import (
+    default_model,
+    default_model_config,
+    default_model_folder,
+    keep_default_model,
+)
 from sensors.video import write_video
 
 pytestmark = pytest.mark.slow
@@ -68,22 +75,39 @@ def test_quick_preset_reaches_the_floor_and_the_papers_patterns(quick):
     assert meta["classifier"] == "nearest-mean" and meta["config"] == config_to_dict(config)
 
 
-def test_the_default_model_is_the_quick_presets(quick, quick_model, capsys):
-    """`hri classify` without `--model` uses the model the quick preset trains (its videos
-    are in the cache already), recorded with the config that trained it."""
+def test_the_quick_run_keeps_its_model_as_the_default(quick, quick_model, capsys):
+    """`hri classify` without `--model` uses the model the quick preset trains: the quick
+    run kept it, recorded with the config that trained it."""
     config = quick[0]
-    model = default_model()
     assert default_model_folder().is_dir()
+    assert "kept as the default model of `hri classify`" in quick[2].logs
+    model = default_model()
     run_model = load_model(quick_model)
     assert model.config == run_model.config == config_to_dict(config)
     np.testing.assert_array_equal(model.train_features, run_model.train_features)
-    assert load_model(default_model_folder()).config == model.config
     videos = synthetic_set(config.video_spec())
     index = int(np.flatnonzero(videos.labels == "go")[0])
     path = videos.folder / videos.entries[index].file
     assert main(["--json", "classify", "--video", str(path)]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["gesture"] == "go" and out["model"]["classifier"] == "nearest-mean"
+
+
+def test_the_default_model_trains_on_first_use(isl_cache, monkeypatch):
+    """With no model kept, the default preset's videos, features and classifier are
+    trained and kept; a run of another config keeps nothing."""
+    monkeypatch.setitem(PRESETS, "tiny", TINY)
+    monkeypatch.setattr(model_module, "DEFAULT_MODEL_PRESET", "tiny")
+    folder = default_model_folder()
+    assert not folder.is_dir()
+    model = default_model()
+    assert folder.is_dir() and load_model(folder).config == model.config
+    config = default_model_config()
+    videos = synthetic_set(config.video_spec())
+    X = histograms(set_motion(videos, config.features())[0], config.bins,
+                   config.min_magnitude)
+    np.testing.assert_array_equal(model.train_features, X)
+    assert not keep_default_model(build_config(IslActConfig, PRESETS["quick"]), model)
 
 
 TINY = {"gestures": ("go", "sweep", "shoot", "quiet_down"), "per_gesture": 2,
