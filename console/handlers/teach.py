@@ -32,6 +32,7 @@ from scenarios.teach_a_sign.lfd import (
 )
 from scenarios.teach_a_sign.library import SignLibrary
 from scenarios.teach_a_sign.scenario import SCENARIO
+from scenarios.teach_a_sign.unseen import OpenSet
 
 
 def _emit(args: argparse.Namespace, info: dict, text: str) -> None:
@@ -63,7 +64,7 @@ def _library_model(library: SignLibrary, args: argparse.Namespace):
             raise UserError("--model needs --threshold (a run's open_set.threshold)")
         spec = _embedder_spec(args)
         return library_embedder(library, (load_checkpoint(args.model, spec.name),
-                                          args.threshold), spec)
+                                          OpenSet(args.threshold)), spec)
     spec = _embedder_spec(args)
     print(f"hri: new library: training the {args.preset} preset's embedder ({spec.name}; "
           "a few minutes, once: then it is cached)", file=sys.stderr)
@@ -97,10 +98,12 @@ def cmd_recognize(args: argparse.Namespace) -> int:
         match = recognize(library, _library_model(library, args), track)
     info = {"sign": match.sign, "nearest": match.nearest, "distance": match.distance,
             "runner_up": match.runner_up, "runner_up_distance": match.runner_up_distance,
-            "threshold": match.threshold}
+            "threshold": match.threshold, "score": match.score}
     runner = (f"; runner-up {match.runner_up} ({match.runner_up_distance:.3f})"
               if match.runner_up else "")
-    why = (f" (nearest {match.nearest} at {match.distance:.3f} > threshold "
+    cut = ("distance" if match.score == match.distance else
+           f"normalised score {match.score:.3f}")  # a library with a cohort cuts the score
+    why = (f" (nearest {match.nearest} at {match.distance:.3f}; {cut} > threshold "
            f"{match.threshold:.3f})" if match.sign == "unknown" else
            f" (distance {match.distance:.3f})")
     _emit(args, info, f"{match.sign}{why}{runner}")

@@ -13,25 +13,35 @@ made the embeddings is on record and embeddings are never compared across networ
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 import recognizers
 from common.errors import UserError
 from common.settings import cache_dir
+from recognizers.score_norm import CohortNorm
 from scenarios.components import Component
 from scenarios.config import build_config
 from scenarios.teach_a_sign.config import PRESETS, TeachASignConfig
 from scenarios.teach_a_sign.library import SignLibrary
 from scenarios.teach_a_sign.protocol import train_fold
-from scenarios.teach_a_sign.unseen import SIGNERS, open_set_threshold, vocabulary_split
+from scenarios.teach_a_sign.unseen import (
+    SIGNERS,
+    OpenSet,
+    open_set_threshold,
+    training_cohort,
+    vocabulary_split,
+)
 
 DEFAULT_PRESET = "quick"
 #: part of the cache key: bump when what the default embedder trains on changes
 #: (2: the vocabulary signed by `unseen.SIGNERS` people; the open-set threshold by
-#: `unseen.open_set_threshold`'s recall rule)
-CACHE_VERSION = 2
+#: `unseen.open_set_threshold`'s recall rule; 3: the S-norm cohort and its threshold)
+CACHE_VERSION = 3
 
 
 def preset_embedder(preset: str = DEFAULT_PRESET) -> Component:
@@ -41,11 +51,12 @@ def preset_embedder(preset: str = DEFAULT_PRESET) -> Component:
 
 def train_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
                    vocabulary: int | None = None, signers: int = SIGNERS
-                   ) -> tuple[Any, float]:
+                   ) -> tuple[Any, OpenSet]:
     """An embedder trained on the broad pseudo-sign vocabulary (the quick preset's
     `vocabulary` unless told; none of the 16 paper signs; signed by `signers` people, the
-    quick preset's `performers` first), its open-set threshold
-    calibrated on pseudo-signs it did not train on (deterministic for the seed). The
+    quick preset's `performers` first) and its open set: a cohort of its training
+    demonstrations (`unseen.training_cohort`) and the threshold on S-norm scores against
+    it, calibrated on pseudo-signs it did not train on (deterministic for the seed). The
     threshold does not depend on how many signs a library will hold
     (`unseen.open_set_threshold`): this one is for every library `hri teach` starts."""
     spec = spec or preset_embedder()
@@ -54,17 +65,18 @@ def train_embedder(spec: Component | None = None, seed: int = 0, performers: int
     d = v.demos
     model = train_fold(spec.build(seed=seed), d.images[v.train], d.labels[v.train],
                        d.images[v.val], d.labels[v.val])
-    return model, open_set_threshold(model, d.images[v.val], d.labels[v.val],
-                                     d.groups[v.val])
+    norm = training_cohort(model, d.images[v.train], seed)
+    return model, OpenSet(open_set_threshold(model, d.images[v.val], d.labels[v.val],
+                                             d.groups[v.val], norm=norm), norm)
 
 
 def cached_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
                     vocabulary: int | None = None, signers: int = SIGNERS
-                    ) -> tuple[Any, float]:
+                    ) -> tuple[Any, OpenSet]:
     """`train_embedder`'s result, trained once per spec and seed and kept under the user
-    cache folder (`<cache>/teach-a-sign/embedder-<key>.safetensors` and its threshold
-    beside it in JSON: loaded without pickle). An embedder without a checkpoint format
-    is trained every time."""
+    cache folder (`<cache>/teach-a-sign/embedder-<key>.safetensors`, its threshold beside
+    it in JSON and its cohort in `.cohort.npy`: all loaded without pickle). An embedder
+    without a checkpoint format is trained every time."""
     spec = spec or preset_embedder()
     cls = recognizers.get(spec.name)
     if not hasattr(cls, "load"):
@@ -72,42 +84,53 @@ def cached_embedder(spec: Component | None = None, seed: int = 0, performers: in
     recipe = {"version": CACHE_VERSION, "spec": spec.record(), "seed": seed,
               "performers": performers, "signers": signers, "vocabulary": vocabulary}
     key = hashlib.sha256(json.dumps(recipe, sort_keys=True).encode()).hexdigest()[:16]
-    folder = cache_dir() / "teach-a-sign"
-    weights, meta = folder / f"embedder-{key}.safetensors", folder / f"embedder-{key}.json"
-    if weights.exists() and meta.exists():
-        return cls.load(weights), float(json.loads(meta.read_text())["threshold"])
-    model, threshold = train_embedder(spec, seed, performers, vocabulary, signers)
-    folder.mkdir(parents=True, exist_ok=True)
-    for path, data in ((weights, model.to_bytes()), (meta, json.dumps(
-            recipe | {"threshold": threshold}, indent=1).encode())):
-        partial = path.with_suffix(".partial")  # a crash never leaves half a model
+    stem = cache_dir() / "teach-a-sign" / f"embedder-{key}"
+    weights, meta, cohort = (stem.with_name(stem.name + end) for end in (
+        ".safetensors", ".json", ".cohort.npy"))
+    if weights.exists() and meta.exists() and cohort.exists():
+        try:
+            kept = json.loads(meta.read_text())
+            return cls.load(weights), OpenSet(float(kept["threshold"]), CohortNorm(
+                np.load(cohort, allow_pickle=False), int(kept["cohort_top_k"])))
+        except (OSError, ValueError, KeyError, UserError):
+            pass  # a damaged cache entry is trained again, not trusted
+    model, open_set = train_embedder(spec, seed, performers, vocabulary, signers)
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    buffer = io.BytesIO()
+    np.save(buffer, open_set.cohort.cohort, allow_pickle=False)
+    for path, data in ((weights, model.to_bytes()), (cohort, buffer.getvalue()), (
+            meta, json.dumps(recipe | {"threshold": open_set.threshold,
+                                       "cohort_top_k": open_set.cohort.top_k},
+                             indent=1).encode())):
+        partial = path.with_name(path.name + ".partial")  # never half a model
         partial.write_bytes(data)
         partial.replace(path)
-    return model, threshold
+    return model, open_set
 
 
-def store_embedder(library: SignLibrary, model: Any, threshold: float,
+def store_embedder(library: SignLibrary, model: Any, open_set: OpenSet,
                    spec: Component) -> None:
-    """Keep `model` (its checkpoint), its threshold and its spec in `library`."""
+    """Keep `model` (its checkpoint), its open set and its spec in `library`."""
     if not hasattr(model, "to_bytes"):
         raise UserError(f"embedder {spec.name!r} cannot be kept in a sign library: it has "
                         "no checkpoint (to_bytes / from_bytes)")
-    library.set_model(model.to_bytes(), threshold, int(getattr(model, "embedding_dim", 0)),
-                      embedder=json.dumps(spec.record()))
+    library.set_model(model.to_bytes(), open_set.threshold,
+                      int(getattr(model, "embedding_dim", 0)),
+                      embedder=json.dumps(spec.record()), cohort=open_set.cohort)
 
 
-def library_embedder(library: SignLibrary, new: tuple[Any, float] | None = None,
+def library_embedder(library: SignLibrary, new: tuple[Any, OpenSet] | None = None,
                      spec: Component | None = None) -> Any:
     """The embedder stored in `library`; a library without one stores `new` (a trained
-    model and its threshold, made from `spec`), else trains `spec` (default: the quick
+    model and its open set, made from `spec`), else trains `spec` (default: the quick
     preset's embedder, on the broad vocabulary, cached after the first time) first."""
     stored = library.model()
     if stored is not None:
         name = json.loads(library.embedder() or '{"name": "triplet-cnn"}')["name"]
         return recognizers.get(name).from_bytes(stored, library.path)
     spec = spec or preset_embedder()
-    model, threshold = new if new is not None else cached_embedder(spec)
-    store_embedder(library, model, threshold, spec)
+    model, open_set = new if new is not None else cached_embedder(spec)
+    store_embedder(library, model, open_set, spec)
     return model
 
 

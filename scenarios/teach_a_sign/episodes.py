@@ -10,6 +10,9 @@ which three signs were drawn than about the embedder — so each teacher draws t
 signs and the rates pool every library. The first teacher's signs are the robot's: it
 performs each (frames, hand position and orientation error); the first is also played on
 another registered engine and the two engines' joint trajectories compared (parity).
+The libraries normalise their one-shot scores against a cohort of what the network
+trained on (`recognizers.score_norm`), as the ones `hri teach` starts do; the same lessons
+cut on plain distances are scored beside them (`episodes.plain.*`).
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ from scenarios.teach_a_sign.data import Demos
 from scenarios.teach_a_sign.lfd import Embedder, perform, teach
 from scenarios.teach_a_sign.library import Example, SignLibrary
 from scenarios.teach_a_sign.protocol import Fold
-from scenarios.teach_a_sign.unseen import open_set_threshold
+from scenarios.teach_a_sign.unseen import OpenSet, open_set_threshold, training_cohort
 
 
 def _track(demos: Demos, i: int) -> HandTrack:
@@ -79,33 +82,42 @@ def _queries(library: SignLibrary, embeddings: np.ndarray, demos: Demos, who: st
         rows.append({"taught": name, "by": who if not name.startswith("(") else "",
                      "teacher": who, "shown_by": str(demos.groups[i]),
                      "recognised": match.sign, "distance": round(match.distance, 4),
+                     "score": round(match.score, 4),
                      "runner_up": match.runner_up or ""})
     return rows
 
 
 def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
                  fold: Fold | None, result: Result, events: Events,
-                 calibration: Demos | None = None) -> None:
+                 calibration: Demos | None = None,
+                 cohort_images: np.ndarray | None = None) -> None:
     """Every person teaches `episodes` signs once each into a fresh library (see the
     module docstring): `episodes.recognised` is the share of the taught signs' queries
     recognised, `episodes.unknown_rejected` the share of the untaught signs' queries that
     come out `unknown`, over every teacher's library. The robot performs the first
     teacher's signs. The open-set threshold comes from `calibration` (signs the network
-    did not train on), else the fold's validation data."""
+    did not train on), else the fold's validation data. With `cohort_images` (what the
+    network trained on) the libraries rank and cut S-norm scores against a cohort of
+    them, as `hri teach`'s do, and `episodes.plain.*` are the same lessons cut on plain
+    distances beside them."""
     first = [fold.name] if fold is not None and fold.name in demos.classes else []
     lessons = _lessons(demos, config.episodes, first, config.seed)
     if calibration is None:
         calibration = demos.subset(np.isin(np.arange(len(demos)), fold.val)
                                    ) if fold is not None else demos
-    threshold = open_set_threshold(model, calibration.images, calibration.labels,
-                                   calibration.groups)
-    result.metrics["open_set.threshold"] = threshold
+    cal = (model, calibration.images, calibration.labels, calibration.groups)
+    plain = OpenSet(open_set_threshold(*cal))
+    result.metrics["open_set.threshold"] = plain.threshold
+    open_set = plain
+    if cohort_images is not None:
+        norm = training_cohort(model, cohort_images, config.seed)
+        open_set = OpenSet(open_set_threshold(*cal, norm=norm), norm)
+        result.metrics["open_set.normalised_threshold"] = open_set.threshold
     embeddings = np.asarray(model.transform(demos.images))
     rows, imitation, pos_errors, rot_errors = [], [], [], []
     for k, (who, taught, never) in enumerate(lessons):
         events.check_cancelled()
-        with SignLibrary(":memory:") as library:
-            library.set_model(None, threshold, int(embeddings.shape[1]))
+        with _library(open_set, embeddings.shape[1]) as library:
             for j, (name, i) in enumerate(taught.items()):
                 if k == 0:  # the robot's teacher: the full teach path, then it performs
                     done = teach(library, model, name, _track(demos, i), f"demo {i}",
@@ -119,11 +131,44 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
                     _perform(config, name, done.imitation.trajectory, result, events,
                              j == 0)
                 else:  # the other teachers' libraries are for recognition only
-                    library.teach(name, Example(name, embeddings[i], demos.images[i], (),
-                                                np.zeros(0), np.zeros((0, 0)),
-                                                f"demo {i}"))
+                    library.teach(name, _example(demos, embeddings, name, i))
             rows += _queries(library, embeddings, demos, who, taught, never)
     _record(rows, imitation, pos_errors, rot_errors, result, events)
+    if open_set is not plain:
+        known, unknown = _rates(_recognised_only(lessons, plain, embeddings, demos))
+        result.metrics["episodes.plain.recognised"] = known
+        result.metrics["episodes.plain.unknown_rejected"] = unknown
+
+
+def _library(open_set: OpenSet, dim: int) -> SignLibrary:
+    library = SignLibrary(":memory:")
+    library.set_model(None, open_set.threshold, int(dim), cohort=open_set.cohort)
+    return library
+
+
+def _example(demos: Demos, embeddings: np.ndarray, name: str, i: int) -> Example:
+    return Example(name, embeddings[i], demos.images[i], (), np.zeros(0), np.zeros((0, 0)),
+                   f"demo {i}")
+
+
+def _recognised_only(lessons: list, open_set: OpenSet, embeddings: np.ndarray,
+                     demos: Demos) -> list[dict]:
+    """Every lesson's query rows with `open_set`, without the robot."""
+    rows = []
+    for who, taught, never in lessons:
+        with _library(open_set, embeddings.shape[1]) as library:
+            for name, i in taught.items():
+                library.teach(name, _example(demos, embeddings, name, i))
+            rows += _queries(library, embeddings, demos, who, taught, never)
+    return rows
+
+
+def _rates(rows: list[dict]) -> tuple[float, float]:
+    """Share of taught queries recognised, of untaught ones rejected (NaN: none asked)."""
+    known = [r["recognised"] == r["taught"] for r in rows if not r["taught"].startswith("(")]
+    unknown = [r["recognised"] == "unknown" for r in rows if r["taught"].startswith("(")]
+    return (float(np.mean(known)) if known else float("nan"),
+            float(np.mean(unknown)) if unknown else float("nan"))
 
 
 def _record(rows: list[dict], imitation: list[dict], pos_errors: list, rot_errors: list,
@@ -131,13 +176,10 @@ def _record(rows: list[dict], imitation: list[dict], pos_errors: list, rot_error
     result.tables["episodes"] = rows
     result.tables["imitation"] = imitation  # per taught sign, as the robot performed it
     events.table("episodes", rows)
-    known = [r for r in rows if not r["taught"].startswith("(")]
-    unknown = [r for r in rows if r["taught"].startswith("(")]
-    result.metrics["episodes.recognised"] = float(np.mean(
-        [r["recognised"] == r["taught"] for r in known])) if known else 0.0
-    if unknown:
-        result.metrics["episodes.unknown_rejected"] = float(np.mean(
-            [r["recognised"] == "unknown" for r in unknown]))
+    known, unknown = _rates(rows)
+    result.metrics["episodes.recognised"] = 0.0 if np.isnan(known) else known
+    if not np.isnan(unknown):
+        result.metrics["episodes.unknown_rejected"] = unknown
     result.metrics["imitation.hand_position_error_m"] = float(np.mean(np.concatenate(
         pos_errors))) if pos_errors else 0.0
     result.metrics["imitation.hand_orientation_error_deg"] = float(np.mean(np.concatenate(

@@ -4,9 +4,10 @@ A sign has a unique name and one or more examples; an example holds the demonstr
 embedding, its state image and the imitation trajectory (joint names, times, positions).
 The embedder that made the embeddings is stored in the same file (safetensors bytes) with
 the open-set threshold calibrated for it, so embeddings are never compared across
-different networks. Teaching writes the sign and its example in one transaction: a crash
-or a kill mid-teach leaves the file as it was before (SQLite's rollback journal), and
-nothing already stored is lost.
+different networks, and with the cohort its one-shot scores are normalised against
+(`recognizers.score_norm`) when it has one. Teaching writes the sign and its example in
+one transaction: a crash or a kill mid-teach leaves the file as it was before (SQLite's
+rollback journal), and nothing already stored is lost.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from common.errors import UserError
+from recognizers.score_norm import CohortNorm
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value BLOB NOT NULL);
@@ -57,6 +59,7 @@ class Match:
     runner_up: str | None
     runner_up_distance: float | None
     threshold: float | None
+    score: float      # what the threshold cuts: the S-norm score with a cohort, else distance
 
 
 def _blob(a: np.ndarray) -> bytes:
@@ -74,7 +77,7 @@ class SignLibrary:
             self.db.executescript(SCHEMA)
         except sqlite3.DatabaseError as exc:
             raise UserError(f"{self.path}: not a sign library ({exc})") from None
-        self._cache: tuple[np.ndarray, np.ndarray] | None = None
+        self._cache: _Gallery | None = None
 
     def __enter__(self) -> SignLibrary:
         return self
@@ -87,15 +90,24 @@ class SignLibrary:
 
     # -- the embedder stored with the library ----------------------------------------------
     def set_model(self, checkpoint: bytes | None, threshold: float, dim: int,
-                  embedder: str = "") -> None:
+                  embedder: str = "", cohort: CohortNorm | None = None) -> None:
         """The embedder's checkpoint (None: kept by the caller, as in an experiment's
-        in-memory library), its open-set threshold, its output size and its spec (JSON)."""
+        in-memory library), its open-set threshold, its output size, its spec (JSON) and
+        the cohort its scores are normalised against (None: the threshold cuts plain
+        distances; `recognizers.score_norm`)."""
+        if cohort is not None and cohort.dim != dim:
+            raise UserError(f"the cohort's embeddings have {cohort.dim} values, the "
+                            f"embedder makes {dim}")
         rows = [("threshold", str(threshold)), ("embedding_dim", str(dim))]
         if checkpoint is not None:
             rows.append(("model", checkpoint))
         if embedder:
             rows.append(("embedder", embedder))
+        if cohort is not None:
+            rows += [("cohort", _blob(cohort.cohort)), ("cohort_top_k", str(cohort.top_k))]
         with self._transaction():
+            if cohort is None:
+                self.db.execute("DELETE FROM meta WHERE key IN ('cohort', 'cohort_top_k')")
             for key, value in rows:
                 self.db.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (key, value))
 
@@ -111,6 +123,16 @@ class SignLibrary:
     def threshold(self) -> float | None:
         row = self.db.execute("SELECT value FROM meta WHERE key='threshold'").fetchone()
         return None if row is None else float(row[0])
+
+    def cohort(self) -> CohortNorm | None:
+        """The score normalisation stored with the embedder, if any."""
+        rows = dict(self.db.execute("SELECT key, value FROM meta WHERE key IN "
+                                    "('cohort', 'cohort_top_k', 'embedding_dim')").fetchall())
+        if "cohort" not in rows:
+            return None
+        flat = np.frombuffer(rows["cohort"], np.float32)
+        return CohortNorm(flat.reshape(-1, int(rows["embedding_dim"])),
+                          int(rows["cohort_top_k"]))
 
     # -- teaching ---------------------------------------------------------------------------
     def _transaction(self) -> _Transaction:
@@ -170,8 +192,9 @@ class SignLibrary:
                                source))
         return out
 
-    def _gallery(self) -> tuple[np.ndarray, np.ndarray]:
-        """Sign index per example and unit-norm embeddings, cached until the next change."""
+    def _gallery(self) -> _Gallery:
+        """Sign per example, unit-norm embeddings and the cohort with the examples'
+        statistics against it, cached until the next change."""
         if self._cache is None:
             rows = self.db.execute("SELECT sign, embedding FROM examples ORDER BY id").fetchall()
             if not rows:
@@ -179,28 +202,40 @@ class SignLibrary:
             names = np.array([r[0] for r in rows])
             g = np.stack([np.frombuffer(r[1], np.float32) for r in rows]).astype(np.float64)
             g /= np.maximum(np.linalg.norm(g, axis=1, keepdims=True), 1e-12)
-            self._cache = (names, g)
+            norm = self.cohort()
+            self._cache = _Gallery(names, g, norm, None if norm is None else norm.stats(g))
         return self._cache
 
     def recognize(self, embedding: np.ndarray) -> Match:
-        """Nearest sign by d(x, y) = 1 − x̂·ŷ (over every example), with its runner-up."""
-        names, gallery = self._gallery()
-        if gallery.shape[1] != len(embedding):
-            raise UserError(f"{self.path}: stored embeddings have {gallery.shape[1]} values, "
-                            f"this embedder makes {len(embedding)}")
+        """Nearest sign by d(x, y) = 1 − x̂·ŷ (over every example), with its runner-up;
+        with a cohort, ranked and cut by the S-norm score of d instead."""
+        gallery = self._gallery()
+        names = gallery.names
+        if gallery.embeddings.shape[1] != len(embedding):
+            raise UserError(f"{self.path}: stored embeddings have "
+                            f"{gallery.embeddings.shape[1]} values, this embedder makes "
+                            f"{len(embedding)}")
         x = np.asarray(embedding, np.float64)
-        dist = 1.0 - gallery @ (x / max(np.linalg.norm(x), 1e-12))
-        order = np.argsort(dist, kind="stable")
+        dist = 1.0 - gallery.embeddings @ (x / max(np.linalg.norm(x), 1e-12))
+        score = dist if gallery.norm is None else gallery.norm.normalise(
+            dist[None], gallery.norm.stats(x), gallery.stats)[0]
+        order = np.argsort(score, kind="stable")
         best = order[0]
         runner_at = next((i for i in order[1:] if names[i] != names[best]), None)
-        ranked = [(str(names[best]), float(dist[best]))] + (
-            [] if runner_at is None else [(str(names[runner_at]), float(dist[runner_at]))])
         threshold = self.threshold()
-        name, distance = ranked[0]
-        unknown = threshold is not None and distance > threshold
-        runner = ranked[1] if len(ranked) > 1 else (None, None)
-        return Match("unknown" if unknown else name, name, distance, runner[0], runner[1],
-                     threshold)
+        unknown = threshold is not None and score[best] > threshold
+        runner = (None, None) if runner_at is None else (str(names[runner_at]),
+                                                        float(dist[runner_at]))
+        return Match("unknown" if unknown else str(names[best]), str(names[best]),
+                     float(dist[best]), runner[0], runner[1], threshold, float(score[best]))
+
+
+@dataclass(frozen=True)
+class _Gallery:
+    names: np.ndarray
+    embeddings: np.ndarray
+    norm: CohortNorm | None
+    stats: np.ndarray | None
 
 
 class _Transaction:

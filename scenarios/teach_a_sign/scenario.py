@@ -118,7 +118,7 @@ def run(config: TeachASignConfig, events: Events,
     model = protocol.models.get(f"loco:{first.name}") if first else None
     if model is not None and hasattr(model, "state_dict"):
         result.models[label(c.embedder.name)] = model.state_dict()
-    calibration = None
+    calibration, cohort = None, None if first is None else demos.images[first.train]
     if vocabulary is not None and PROTOCOL in protocol.models:
         # episodes with the network that saw no paper sign, its threshold from
         # pseudo-signs it did not train on
@@ -127,13 +127,14 @@ def run(config: TeachASignConfig, events: Events,
             result.models[f"{label(c.embedder.name)}_{PROTOCOL}"] = model.state_dict()
         calibration = vocabulary.demos.subset(np.isin(np.arange(len(vocabulary.demos)),
                                                       vocabulary.val))
+        cohort = vocabulary.demos.images[vocabulary.train]
     _learning_curves(protocol, result)
     result.metrics.update({k: float(v) for k, v in demos.stats.items()})
     for k in range(min(4, len(demos))):
         result.frames[f"state_image_{k}_{demos.labels[k]}"] = state_image_rgb(demos.images[k])
     if c.episodes > 0 and model is not None:
         events.progress(total - c.episodes, total, "teach → recognise → perform")
-        run_episodes(c, demos, model, first, result, events, calibration)
+        run_episodes(c, demos, model, first, result, events, calibration, cohort)
     events.progress(total, total, "done")
     return result
 

@@ -10,7 +10,9 @@ none of them in training. Two groups, scored for the embedder and every baseline
 same rounds: `test` (any demonstration against any) and `performer` (the anchor by one
 person, positive and negatives by the others: a sign taught by one, shown by another).
 
-The open-set threshold is calibrated on the held-out pseudo-signs too (`open_set_threshold`).
+The open-set threshold is calibrated on the held-out pseudo-signs too (`open_set_threshold`),
+on distances as they are and on S-norm scores against a cohort of the training
+pseudo-signs (`training_cohort`, `recognizers.score_norm`).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import numpy as np
 
 from common.errors import UserError
 from recognizers.metrics import cosine_distances
+from recognizers.score_norm import CohortNorm
 from scenarios.teach_a_sign.data import Demos, pseudo_demos
 from scenarios.teach_a_sign.protocol import ProtocolResult, score_rounds
 
@@ -33,6 +36,8 @@ RECALL = 0.9
 #: generator and seed make them the first ones) and then more. An embedder learns what
 #: stays the same across people from many people; the run's handful is too few
 SIGNERS = 12
+#: training demonstrations kept as the score-normalisation cohort, at most
+COHORT = 1000
 
 
 @dataclass
@@ -62,8 +67,26 @@ def vocabulary_split(count: int, performers: int, repeats: int, seed: int,
     return Vocabulary(demos, np.flatnonzero(~val), np.flatnonzero(val))
 
 
+@dataclass(frozen=True)
+class OpenSet:
+    """How a library tells a taught sign from an untaught one: the cut, and the cohort
+    its scores are normalised against (None: the cut is on plain distances)."""
+
+    threshold: float
+    cohort: CohortNorm | None = None
+
+
+def training_cohort(model: Any, images: np.ndarray, seed: int = 0) -> CohortNorm:
+    """The score normalisation of `model`'s one-shot distances: a cohort of up to
+    `COHORT` of the demonstrations it trained on (other signs than any it will be taught),
+    drawn with `seed`."""
+    pick = np.sort(np.random.default_rng([seed, 29]).permutation(len(images))[:COHORT])
+    return CohortNorm(np.asarray(model.transform(images[pick])))
+
+
 def open_set_threshold(model: Any, images: np.ndarray, labels: np.ndarray,
-                       groups: np.ndarray | None = None, recall: float = RECALL) -> float:
+                       groups: np.ndarray | None = None, recall: float = RECALL,
+                       norm: CohortNorm | None = None) -> float:
     """The distance under which `recall` of the one-shot matches fall: a demonstration
     against another person's (another group's) demonstration of the same sign, on signs the
     embedder did not train on. Not the cut that best separates known from unknown queries:
@@ -73,7 +96,8 @@ def open_set_threshold(model: Any, images: np.ndarray, labels: np.ndarray,
     the library and does not transfer; the known side is the embedder's spread of one sign
     across people, and the cut taken on held-out pseudo-signs let about `recall` of the
     paper signs' one-shot matches through as well. Without two groups any other
-    demonstration of the sign counts."""
+    demonstration of the sign counts. With `norm` the cut is on the S-norm scores
+    (`recognizers.score_norm`), as a library with that cohort compares them."""
     labels = np.asarray(labels)
     groups = np.zeros(len(labels)) if groups is None else np.asarray(groups)
     same = labels[:, None] == labels[None]
@@ -81,7 +105,11 @@ def open_set_threshold(model: Any, images: np.ndarray, labels: np.ndarray,
     pairs = cross if cross.any() else same & ~np.eye(len(labels), dtype=bool)
     if not pairs.any():
         raise UserError("open-set calibration needs a sign with two demonstrations")
-    dist = cosine_distances(model.transform(images))
+    embeddings = model.transform(images)
+    dist = cosine_distances(embeddings)
+    if norm is not None:
+        stats = norm.stats(embeddings)
+        dist = norm.normalise(dist, stats, stats)
     return float(np.quantile(dist[pairs], recall))
 
 

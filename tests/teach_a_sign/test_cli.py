@@ -49,9 +49,13 @@ def test_teach_recognise_round_trip_and_unknown(glove, library, capsys) -> None:
                  "--library", lib]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["sign"] == "Orange" and out["distance"] < 1e-3 and out["runner_up"] == "Hi"
+    assert out["score"] == out["distance"]  # a run's checkpoint: no cohort, plain distances
     assert main(["--json", "recognize", "--demo", str(_demo(glove, "P02", "Black")),
                  "--library", lib]) == 0
     assert json.loads(capsys.readouterr().out)["sign"] == "unknown"
+    assert main(["recognize", "--demo", str(_demo(glove, "P02", "Black")), "--library",
+                 lib]) == 0
+    assert "; distance > threshold 0.020)" in capsys.readouterr().out
     db = sqlite3.connect(lib)
     names = [r[0] for r in db.execute("SELECT name FROM signs")]
     assert sorted(names) == ["Hi", "Orange"]

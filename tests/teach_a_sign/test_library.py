@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 
 from common.errors import UserError
+from recognizers.metrics import cosine_distances
+from recognizers.score_norm import CohortNorm
 from scenarios.teach_a_sign.library import Example, SignLibrary
 
 
@@ -95,3 +97,33 @@ def test_library_intact_after_a_process_is_killed_mid_teach(tmp_path) -> None:
         np.testing.assert_array_equal(lib.examples("Kept")[0].embedding, np.ones(512))
         for name in lib.names():  # no sign was left half-taught (without its example)
             assert len(lib.examples(name)) == 1
+
+
+def test_a_library_with_a_cohort_ranks_and_cuts_normalised_scores(tmp_path) -> None:
+    rng = np.random.default_rng(0)
+    cohort = CohortNorm(rng.normal(size=(50, 3)), top_k=10)
+    path = tmp_path / "lib.sqlite"
+    with SignLibrary(path) as lib:
+        lib.set_model(b"model", threshold=0.0, dim=3, cohort=cohort)
+        for name, vec in (("Hi", [1.0, 0.0, 0.0]), ("Bye", [0.0, 1.0, 0.0])):
+            lib.teach(name, _example(name, vec))
+    with SignLibrary(path) as lib:  # kept in the file
+        kept = lib.cohort()
+        np.testing.assert_array_equal(kept.cohort, cohort.cohort)
+        assert kept.top_k == 10
+        query = np.array([0.9, 0.2, 0.1])
+        match = lib.recognize(query)
+        gallery = np.array([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+        d = cosine_distances(query[None], gallery)
+        z = cohort.normalise(d, cohort.stats(query), cohort.stats(gallery))[0]
+        assert match.nearest == ["Hi", "Bye"][int(np.argmin(z))]
+        assert match.score == pytest.approx(z.min()) and match.distance == pytest.approx(
+            d[0, int(np.argmin(z))])
+        assert match.sign == ("unknown" if z.min() > 0.0 else match.nearest)
+        lib.set_model(b"model", threshold=0.2, dim=3)  # without one: plain distances again
+        assert lib.cohort() is None
+        plain = lib.recognize(query)
+        assert plain.score == plain.distance
+        with pytest.raises(UserError, match="the cohort's embeddings have 3 values, the "
+                                             "embedder makes 4"):
+            lib.set_model(None, 0.2, 4, cohort=cohort)

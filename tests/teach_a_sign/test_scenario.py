@@ -70,10 +70,15 @@ def test_quick_preset_cnn_beats_both_baselines_and_robot_performs() -> None:
             for baseline in ("dtw", "raw"):
                 assert m[f"{prefix}.cnn.{n}way"] >= m[f"{prefix}.{baseline}.{n}way"] + 0.05
     # one-shot episodes with that network: every person teaches 3 signs, the others show
-    # them, everyone shows the untaught ones (seed 0: 0.77 / 0.91; the threshold is the
-    # 90 %-recall cut of held-out pseudo-signs, see unseen.open_set_threshold)
+    # them, everyone shows the untaught ones (seed 0, full vocabulary: 0.87 / 0.91; the
+    # threshold is the 90 %-recall cut of held-out pseudo-signs, unseen.open_set_threshold)
     assert m["episodes.recognised"] >= 0.6
     assert m["episodes.unknown_rejected"] >= 0.6
+    # the libraries cut S-norm scores (a cohort of the pseudo-signs it trained on); the
+    # plain-distance rule on the same lessons is scored beside them
+    assert np.isfinite(m["open_set.normalised_threshold"])
+    assert 0.0 <= m["episodes.plain.recognised"] <= 1.0
+    assert all("score" in row for row in result.tables["episodes"])
     assert "cnn_strict_unseen" in result.models
     assert m["imitation.hand_position_error_m"] < 0.03
     assert m["imitation.parity_mean_rad"] < 0.05

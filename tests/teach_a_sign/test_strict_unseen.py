@@ -58,9 +58,9 @@ def test_default_embedder_is_trained_once_then_loaded_from_the_cache(tmp_path,
     monkeypatch.setenv("HRI_CACHE_DIR", str(tmp_path))
     spec = Component("recognizer", "triplet-cnn", (("width", 4), ("max_epochs", 2),
                                                    ("learning_rate", 0.05)))
-    model, threshold = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2)
+    model, open_set = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2)
     stored = sorted(p.name for p in (tmp_path / "teach-a-sign").iterdir())
-    assert [p.rsplit(".", 1)[1] for p in stored] == ["json", "safetensors"]
+    assert [p.split(".", 1)[1] for p in stored] == ["cohort.npy", "json", "safetensors"]
 
     def no_training(*_, **__):
         raise AssertionError("trained again instead of loading the cache")
@@ -69,7 +69,11 @@ def test_default_embedder_is_trained_once_then_loaded_from_the_cache(tmp_path,
     again, same = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2)
     images = synthetic_demos(performers=2, repeats=1, seed=1).images[:5]
     np.testing.assert_allclose(again.transform(images), model.transform(images), atol=1e-6)
-    assert same == threshold and np.isfinite(threshold)
+    assert same.threshold == open_set.threshold and np.isfinite(same.threshold)
+    # the cohort: embeddings of the pseudo-signs it trained on, kept and loaded as they were
+    np.testing.assert_array_equal(same.cohort.cohort, open_set.cohort.cohort)
+    assert same.cohort.top_k == open_set.cohort.top_k
+    assert same.cohort.dim == model.embedding_dim
 
 
 class _Identity:
@@ -117,3 +121,15 @@ def test_velocity_vocabulary_trains_on_the_input_the_paper_signs_are_tested_on()
     assert fast.demos.positions is not None and not np.allclose(fast.demos.images,
                                                                  plain.demos.images)
     np.testing.assert_array_equal(fast.demos.images, plain.demos.with_velocity().images)
+
+
+def test_a_damaged_cached_embedder_is_trained_again(tmp_path, monkeypatch) -> None:
+    monkeypatch.setenv("HRI_CACHE_DIR", str(tmp_path))
+    spec = Component("recognizer", "triplet-cnn", (("width", 4), ("max_epochs", 1),
+                                                   ("learning_rate", 0.05)))
+    _, open_set = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2)
+    (cohort,) = (tmp_path / "teach-a-sign").glob("*.cohort.npy")
+    cohort.write_bytes(b"not an array")
+    _, again = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2)
+    np.testing.assert_array_equal(again.cohort.cohort, open_set.cohort.cohort)
+    assert np.load(cohort).shape == open_set.cohort.cohort.shape  # and kept again
