@@ -49,6 +49,7 @@ def test_auto_is_recorded_as_the_executor_it_chose_and_the_scenario_ran_on_that(
 
     monkeypatch.setattr(executors.auto, "cores", lambda: 2)
     monkeypatch.setattr(executors.auto.os, "getloadavg", lambda: (load, load, load))
+    monkeypatch.setattr(executors.auto, "busy_cores", lambda: load)
     data = results(run_and_record(PROBE, config(), Recorder(), tmp_path,
                                   Execution("auto")).run_dir)
     assert data["execution"] == expected

@@ -170,6 +170,7 @@ def test_auto_picks_the_pool_only_when_more_than_one_core_is_free(monkeypatch, l
 
     monkeypatch.setattr(executors.auto, "cores", lambda: 2)
     monkeypatch.setattr(executors.auto.os, "getloadavg", lambda: (load, load, load))
+    monkeypatch.setattr(executors.auto, "busy_cores", lambda: load)
     with make_executor("auto", workers=workers) as executor:
         assert (executor.name, executor.workers) == (kind, size)
         assert map_jobs(executor, sweep_jobs.square, [(3,), (4,)]) == [9, 16]
@@ -183,11 +184,41 @@ def test_resolved_auto_names_the_executor_auto_makes(monkeypatch, load, workers,
 
     monkeypatch.setattr(executors.auto, "cores", lambda: 2)
     monkeypatch.setattr(executors.auto.os, "getloadavg", lambda: (load, load, load))
+    monkeypatch.setattr(executors.auto, "busy_cores", lambda: None)  # no /proc/stat
     resolved = Execution("auto", workers=workers).resolved()
     assert (resolved.executor, resolved.workers, resolved.requested) == (kind, size, "auto")
     assert resolved.resolved() == resolved  # resolving again changes nothing
     with resolved.make() as made, make_executor("auto", workers=workers or None) as auto:
         assert (made.name, made.workers) == (auto.name, auto.workers)
+
+
+@pytest.mark.parametrize(("load", "now", "free"), [
+    (1.0, 0.05, 2),   # the previous run's weight on the 1-minute average: both are idle
+    (1.0, 1.0, 1),    # somebody else is on a core
+    (0.1, 1.9, 2),    # a burst now, an idle minute: the average decides
+    (1.6, None, 0)])  # nothing but the average to go by
+def test_free_cores_trust_the_cpus_now_when_they_are_idler_than_the_load_says(
+        monkeypatch, load, now, free):
+    import executors.auto
+
+    monkeypatch.setattr(executors.auto, "cores", lambda: 2)
+    monkeypatch.setattr(executors.auto.os, "getloadavg", lambda: (load, load, load))
+    monkeypatch.setattr(executors.auto, "busy_cores", lambda: now)
+    assert executors.auto.free_cores() == free
+
+
+def test_cpu_times_count_the_cores_this_process_may_use() -> None:
+    from executors.auto import busy_cores, cpu_times
+
+    stat = ("cpu  300 0 100 900 50 0 0 0 0 0\n"
+            "cpu0 100 0 50 400 25 0 0 0 0 0\n"
+            "cpu1 200 0 50 500 25 0 0 0 0 0\n"
+            "intr 12345 0 0\n")
+    assert cpu_times(stat, {0}) == (150, 575)
+    assert cpu_times(stat, {0, 1}) == (400, 1350)
+    assert cpu_times(stat, {1, 7}) == (250, 775)  # a core not in the file counts nothing
+    busy = busy_cores(0.05)
+    assert busy is None or 0.0 <= busy <= len(os.sched_getaffinity(0))
 
 
 def test_resolved_fills_in_pool_sizes_and_keeps_explicit_executions(monkeypatch):
