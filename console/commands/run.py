@@ -267,7 +267,8 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_run_all(args: argparse.Namespace) -> int:
-    """The main job: every registered scenario's quick preset, one run directory each."""
+    """The main job: every registered scenario's quick preset, one run directory each,
+    on the `auto` executor (a local pool when cores are free), as `hri run` does."""
     runs = Path(args.runs_dir) if args.runs_dir else runs_dir()
     status = 0
     for name, err in scenarios.REGISTRY.status().items():
@@ -277,7 +278,8 @@ def cmd_run_all(args: argparse.Namespace) -> int:
             continue
         scenario = scenarios.get(name)
         with ConsoleEvents(name) as events:
-            recorded = run_and_record(scenario, scenario.make_config("quick"), events, runs)
+            recorded = run_and_record(scenario, scenario.make_config("quick"), events, runs,
+                                      Execution("auto"))  # as `hri run` does
         code = report(recorded, as_json=False)
         if code == 130:
             return code

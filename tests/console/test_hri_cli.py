@@ -295,5 +295,6 @@ def test_run_all_reports_a_scenario_that_does_not_import_and_runs_the_rest(monke
     captured = capsys.readouterr()
     assert "hri: broken: not available (ModuleNotFoundError" in captured.err
     assert "probe: ok →" in captured.out
-    assert json.loads((only_run_dir(tmp_path) / "results.json").read_text())["config"][
-        "steps"] == 2  # its quick preset
+    recorded = json.loads((only_run_dir(tmp_path) / "results.json").read_text())
+    assert recorded["config"]["steps"] == 2  # its quick preset
+    assert recorded["execution"]["requested"] == "auto"  # on the executor `hri run` picks
