@@ -72,8 +72,11 @@ def write_run(result: Result, runs_dir: str | Path, started: datetime | None = N
 
         (tmp / "models").mkdir()
         for name, state in result.models.items():
-            save_file({k: v.contiguous() for k, v in state.items()},
-                      str(tmp / "models" / f"{_safe_name(name)}.safetensors"))
+            path = tmp / "models" / f"{_safe_name(name)}.safetensors"
+            if isinstance(state, bytes):  # a whole file, its metadata included
+                path.write_bytes(state)
+            else:
+                save_file({k: v.contiguous() for k, v in state.items()}, str(path))
     for rel, content in result.files.items():
         target = tmp / rel
         target.parent.mkdir(parents=True, exist_ok=True)

@@ -18,8 +18,10 @@ class Result:
 
     `tables` hold rows of flat plain values (str, int, float, bool, None); `metrics` are
     numbers (accuracies as fractions 0–1); `models` are torch `state_dict`s saved as
-    safetensors; `files` are extra text or bytes the scenario wants kept (e.g. a motion
-    CSV), keyed by relative path.
+    safetensors, or a model's own safetensors file as bytes when its hyper-parameters must
+    travel with the weights (in the file's metadata) for it to load back; `files` are
+    extra text or bytes the scenario wants kept (e.g. a motion CSV), keyed by relative
+    path.
     """
 
     scenario: str
@@ -29,7 +31,7 @@ class Result:
     tables: dict[str, list[dict]] = field(default_factory=dict)
     figures: dict[str, Figure] = field(default_factory=dict)
     frames: dict[str, np.ndarray] = field(default_factory=dict)
-    models: dict[str, dict] = field(default_factory=dict)
+    models: dict[str, dict | bytes] = field(default_factory=dict)
     files: dict[str, str | bytes] = field(default_factory=dict)
     message: str = ""
 

@@ -116,15 +116,15 @@ def run(config: TeachASignConfig, events: Events,
                                   result, events, executor, vocabulary)
     first = plan["loco"][0] if plan["loco"] else None
     model = protocol.models.get(f"loco:{first.name}") if first else None
-    if model is not None and hasattr(model, "state_dict"):
-        result.models[label(c.embedder.name)] = model.state_dict()
+    if model is not None and hasattr(model, "to_bytes"):
+        result.models[label(c.embedder.name)] = model.to_bytes()
     calibration, cohort = None, None if first is None else demos.images[first.train]
     if vocabulary is not None and PROTOCOL in protocol.models:
         # episodes with the network that saw no paper sign, its threshold from
         # pseudo-signs it did not train on
         first, model = None, protocol.models[PROTOCOL]
-        if hasattr(model, "state_dict"):
-            result.models[f"{label(c.embedder.name)}_{PROTOCOL}"] = model.state_dict()
+        if hasattr(model, "to_bytes"):
+            result.models[f"{label(c.embedder.name)}_{PROTOCOL}"] = model.to_bytes()
         calibration = vocabulary.demos.subset(np.isin(np.arange(len(vocabulary.demos)),
                                                       vocabulary.val))
         cohort = vocabulary.demos.images[vocabulary.train]

@@ -7,8 +7,11 @@ import pytest
 
 import scenarios
 from common.errors import UserError
+from console.cli import main
+from console.rundir import write_run
 from executors import Execution
 from scenarios import Recorder
+from scenarios.teach_a_sign.embedder import load_checkpoint
 from scenarios.teach_a_sign.protocol import NWAYS
 
 RECOGNIZERS = ("cnn", "dtw", "raw")  # the default embedder and baselines, as labelled
@@ -27,7 +30,7 @@ def _run(preset: str | None, execution: Execution | None = None, **overrides):
 
 
 @pytest.mark.slow
-def test_protocol_end_to_end_is_deterministic_and_complete() -> None:
+def test_protocol_end_to_end_is_deterministic_and_complete(tmp_path) -> None:
     first, events = _run(None, **MICRO)
     # the folds as cells on a local process pool: the same numbers as the serial run
     second, _ = _run(None, Execution("local", workers=2), **MICRO)
@@ -50,6 +53,18 @@ def test_protocol_end_to_end_is_deterministic_and_complete() -> None:
     assert "learning_curves" in first.figures and events.progress_calls
     assert first.config.dataset == "synthetic"
     assert [r["group"] for r in first.tables["strict_unseen"]][:2] == ["Test", "Performer"]
+    # the run's checkpoints carry their hyper-parameters (width 4 here, not the default
+    # 32), so a new library can be taught from them as docs/teach-a-sign.md says
+    run = write_run(first, tmp_path / "runs")
+    for name in ("cnn", "cnn_strict_unseen"):
+        path = run / "models" / f"{name}.safetensors"
+        assert load_checkpoint(path).get_params()["width"] == 4
+    assert main(["data", "glove", "--performers", "1", "--repeats", "1", "--split",
+                 "--out", str(tmp_path / "glove")]) == 0
+    demo = next((tmp_path / "glove" / "demos").glob("P01_S1_*_Hi.bvh"))
+    assert main(["teach", "--name", "Hi", "--demo", str(demo), "--library",
+                 str(tmp_path / "signs.db"), "--model", str(run / "models" / "cnn.safetensors"),
+                 "--threshold", "0.5"]) == 0
 
 
 @pytest.mark.slow
