@@ -66,8 +66,9 @@ def _library_model(library: SignLibrary, args: argparse.Namespace):
         return library_embedder(library, (load_checkpoint(args.model, spec.name),
                                           OpenSet(args.threshold)), spec)
     spec = _embedder_spec(args)
-    print(f"hri: new library: training the {args.preset} preset's embedder ({spec.name}; "
-          "a few minutes, once: then it is cached)", file=sys.stderr)
+    print(f"hri: new library: the {args.preset} preset's embedder ({spec.name}) from the "
+          "cache, else trained (a few minutes, once; a quick teach-a-sign run keeps its "
+          "own)", file=sys.stderr)
     return library_embedder(library, spec=spec)
 
 

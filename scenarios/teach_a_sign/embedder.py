@@ -8,6 +8,8 @@ are as new to it as the paper signs are in that protocol, and it is cached under
 cache folder after the first training. The library stores the spec
 (name and every parameter) beside the checkpoint and the open-set threshold, so what
 made the embeddings is on record and embeddings are never compared across networks.
+A scenario run that trains the same network (its strict-unseen protocol on a vocabulary
+drawn the same way) keeps it in that cache instead of leaving it to be trained again.
 """
 
 from __future__ import annotations
@@ -32,16 +34,21 @@ from scenarios.teach_a_sign.protocol import train_fold
 from scenarios.teach_a_sign.unseen import (
     SIGNERS,
     OpenSet,
-    open_set_threshold,
-    training_cohort,
+    Vocabulary,
+    vocabulary_open_set,
     vocabulary_split,
 )
 
 DEFAULT_PRESET = "quick"
 #: part of the cache key: bump when what the default embedder trains on changes
 #: (2: the vocabulary signed by `unseen.SIGNERS` people; the open-set threshold by
-#: `unseen.open_set_threshold`'s recall rule; 3: the S-norm cohort and its threshold)
-CACHE_VERSION = 3
+#: `unseen.open_set_threshold`'s recall rule; 3: the S-norm cohort and its threshold;
+#: 4: the key names the vocabulary's size, so a run that trained the same can keep it)
+CACHE_VERSION = 4
+#: how `train_embedder` draws its vocabulary, besides its size, people and seed: the
+#: config fields of a run that draws it the same way (their defaults)
+DRAW = {"dataset": "synthetic", "vocabulary_repeats": 1, "validation_fraction": 0.2,
+        "bad_rate": 0.12, "variability": 1.0, "velocity": False}
 
 
 def preset_embedder(preset: str = DEFAULT_PRESET) -> Component:
@@ -60,14 +67,13 @@ def train_embedder(spec: Component | None = None, seed: int = 0, performers: int
     threshold does not depend on how many signs a library will hold
     (`unseen.open_set_threshold`): this one is for every library `hri teach` starts."""
     spec = spec or preset_embedder()
-    count = vocabulary or build_config(TeachASignConfig, PRESETS[DEFAULT_PRESET]).vocabulary
-    v = vocabulary_split(count, performers, 1, seed, 0.2, signers=signers)
+    v = vocabulary_split(_count(vocabulary), performers, DRAW["vocabulary_repeats"], seed,
+                         DRAW["validation_fraction"], DRAW["bad_rate"], DRAW["variability"],
+                         signers=signers, velocity=DRAW["velocity"])
     d = v.demos
     model = train_fold(spec.build(seed=seed), d.images[v.train], d.labels[v.train],
                        d.images[v.val], d.labels[v.val])
-    norm = training_cohort(model, d.images[v.train], seed)
-    return model, OpenSet(open_set_threshold(model, d.images[v.val], d.labels[v.val],
-                                             d.groups[v.val], norm=norm), norm)
+    return model, vocabulary_open_set(model, v, seed)
 
 
 def cached_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
@@ -81,20 +87,65 @@ def cached_embedder(spec: Component | None = None, seed: int = 0, performers: in
     cls = recognizers.get(spec.name)
     if not hasattr(cls, "load"):
         return train_embedder(spec, seed, performers, vocabulary, signers)
+    stem, recipe = _entry(spec, seed, performers, _count(vocabulary), signers)
+    kept = _load(cls, stem)
+    if kept is not None:
+        return kept
+    model, open_set = train_embedder(spec, seed, performers, vocabulary, signers)
+    _keep(stem, recipe, model, open_set)
+    return model, open_set
+
+
+def keep_run_embedder(config: TeachASignConfig, model: Any, vocabulary: Vocabulary) -> bool:
+    """Keep a run's strict-unseen network in the cache as `cached_embedder` would have
+    trained it, when the run drew its vocabulary as `train_embedder` does (`DRAW`), so
+    `hri teach` after `hri run teach-a-sign --preset quick` does not train the same network
+    again (minutes); whether the run's network is that one."""
+    if any(getattr(config, field) != value for field, value in DRAW.items()) or not hasattr(
+            model, "to_bytes"):
+        return False
+    stem, recipe = _entry(config.embedder, config.seed, config.performers, config.vocabulary,
+                          SIGNERS)
+    if _load(type(model), stem) is None:
+        _keep(stem, recipe, model, vocabulary_open_set(model, vocabulary, config.seed))
+    return True
+
+
+def _count(vocabulary: int | None) -> int:
+    return vocabulary or build_config(TeachASignConfig, PRESETS[DEFAULT_PRESET]).vocabulary
+
+
+def _entry(spec: Component, seed: int, performers: int, vocabulary: int, signers: int
+           ) -> tuple[Path, dict]:
+    """The cache entry's path stem and the recipe it is keyed by."""
     recipe = {"version": CACHE_VERSION, "spec": spec.record(), "seed": seed,
               "performers": performers, "signers": signers, "vocabulary": vocabulary}
     key = hashlib.sha256(json.dumps(recipe, sort_keys=True).encode()).hexdigest()[:16]
-    stem = cache_dir() / "teach-a-sign" / f"embedder-{key}"
+    return cache_dir() / "teach-a-sign" / f"embedder-{key}", recipe
+
+
+def _files(stem: Path) -> tuple[Path, Path, Path]:
     weights, meta, cohort = (stem.with_name(stem.name + end) for end in (
         ".safetensors", ".json", ".cohort.npy"))
-    if weights.exists() and meta.exists() and cohort.exists():
-        try:
-            kept = json.loads(meta.read_text())
-            return cls.load(weights), OpenSet(float(kept["threshold"]), CohortNorm(
-                np.load(cohort, allow_pickle=False), int(kept["cohort_top_k"])))
-        except (OSError, ValueError, KeyError, UserError):
-            pass  # a damaged cache entry is trained again, not trusted
-    model, open_set = train_embedder(spec, seed, performers, vocabulary, signers)
+    return weights, meta, cohort
+
+
+def _load(cls: Any, stem: Path) -> tuple[Any, OpenSet] | None:
+    """The kept embedder and its open set; None when there is none or it is damaged (a
+    damaged cache entry is trained again, not trusted)."""
+    weights, meta, cohort = _files(stem)
+    if not (weights.exists() and meta.exists() and cohort.exists()):
+        return None
+    try:
+        kept = json.loads(meta.read_text())
+        return cls.load(weights), OpenSet(float(kept["threshold"]), CohortNorm(
+            np.load(cohort, allow_pickle=False), int(kept["cohort_top_k"])))
+    except (OSError, ValueError, KeyError, UserError):
+        return None
+
+
+def _keep(stem: Path, recipe: dict, model: Any, open_set: OpenSet) -> None:
+    weights, meta, cohort = _files(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
     buffer = io.BytesIO()
     np.save(buffer, open_set.cohort.cohort, allow_pickle=False)
@@ -105,7 +156,6 @@ def cached_embedder(spec: Component | None = None, seed: int = 0, performers: in
         partial = path.with_name(path.name + ".partial")  # never half a model
         partial.write_bytes(data)
         partial.replace(path)
-    return model, open_set
 
 
 def store_embedder(library: SignLibrary, model: Any, open_set: OpenSet,

@@ -22,6 +22,7 @@ from scenarios.result import Result
 from scenarios.spec import Scenario
 from scenarios.teach_a_sign.config import ALIASES, PRESET_HELP, PRESETS, TeachASignConfig
 from scenarios.teach_a_sign.data import Demos, auslan_demos, synthetic_demos
+from scenarios.teach_a_sign.embedder import keep_run_embedder
 from scenarios.teach_a_sign.episodes import run_episodes
 from scenarios.teach_a_sign.protocol import (
     NWAYS,
@@ -125,6 +126,9 @@ def run(config: TeachASignConfig, events: Events,
         first, model = None, protocol.models[PROTOCOL]
         if hasattr(model, "to_bytes"):
             result.models[f"{label(c.embedder.name)}_{PROTOCOL}"] = model.to_bytes()
+        if keep_run_embedder(c, model, vocabulary):
+            events.log("its strict-unseen network is kept as the embedder `hri teach` "
+                       "gives a new library")
         calibration = vocabulary.demos.subset(np.isin(np.arange(len(vocabulary.demos)),
                                                       vocabulary.val))
         cohort = vocabulary.demos.images[vocabulary.train]

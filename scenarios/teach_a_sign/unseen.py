@@ -113,6 +113,17 @@ def open_set_threshold(model: Any, images: np.ndarray, labels: np.ndarray,
     return float(np.quantile(dist[pairs], recall))
 
 
+def vocabulary_open_set(model: Any, vocabulary: Vocabulary, seed: int = 0) -> OpenSet:
+    """`model`'s open set from the vocabulary it trained on: a cohort of its training
+    demonstrations and the cut on S-norm scores against it, calibrated on the held-out
+    pseudo-signs (by people other than the example's)."""
+    d = vocabulary.demos
+    norm = training_cohort(model, d.images[vocabulary.train], seed)
+    val = vocabulary.val
+    return OpenSet(open_set_threshold(model, d.images[val], d.labels[val], d.groups[val],
+                                      norm=norm), norm)
+
+
 def performer_pairs(groups: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     """(anchors by one person, everybody else's demonstrations) for every person."""
     return [(np.flatnonzero(groups == who), np.flatnonzero(groups != who))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -11,8 +13,11 @@ from console.cli import main
 from console.rundir import write_run
 from executors import Execution
 from scenarios import Recorder
+from scenarios.teach_a_sign import embedder as embedder_module
+from scenarios.teach_a_sign.data import synthetic_demos
 from scenarios.teach_a_sign.embedder import load_checkpoint
 from scenarios.teach_a_sign.protocol import NWAYS
+from scenarios.teach_a_sign.unseen import vocabulary_split
 
 RECOGNIZERS = ("cnn", "dtw", "raw")  # the default embedder and baselines, as labelled
 
@@ -30,7 +35,8 @@ def _run(preset: str | None, execution: Execution | None = None, **overrides):
 
 
 @pytest.mark.slow
-def test_protocol_end_to_end_is_deterministic_and_complete(tmp_path) -> None:
+def test_protocol_end_to_end_is_deterministic_and_complete(tmp_path, monkeypatch) -> None:
+    monkeypatch.setenv("HRI_CACHE_DIR", str(tmp_path / "cache"))
     first, events = _run(None, **MICRO)
     # the folds as cells on a local process pool: the same numbers as the serial run
     second, _ = _run(None, Execution("local", workers=2), **MICRO)
@@ -65,6 +71,25 @@ def test_protocol_end_to_end_is_deterministic_and_complete(tmp_path) -> None:
     assert main(["teach", "--name", "Hi", "--demo", str(demo), "--library",
                  str(tmp_path / "signs.db"), "--model", str(run / "models" / "cnn.safetensors"),
                  "--threshold", "0.5"]) == 0
+    # the run drew its vocabulary as the default embedder's training does, so its
+    # strict-unseen network is kept as that embedder: the same weights and open set a
+    # training of its own gives, loaded without training again
+    assert "kept as the embedder `hri teach` gives" in " ".join(events.logs)
+    spec, images = first.config.embedder, synthetic_demos(2, 1, seed=1).images[:5]
+    fresh, fresh_set = embedder_module.train_embedder(spec, 0, 3, MICRO["vocabulary"])
+    monkeypatch.setattr(embedder_module, "train_embedder", _no_training)
+    kept, kept_set = embedder_module.cached_embedder(spec, 0, 3, MICRO["vocabulary"])
+    np.testing.assert_array_equal(kept.transform(images), fresh.transform(images))
+    assert kept_set.threshold == fresh_set.threshold
+    np.testing.assert_array_equal(kept_set.cohort.cohort, fresh_set.cohort.cohort)
+    # a run that draws it otherwise (velocity in place of position) keeps nothing
+    vocabulary = vocabulary_split(MICRO["vocabulary"], 3, 1, 0, 0.2, velocity=True)
+    assert not embedder_module.keep_run_embedder(replace(first.config, velocity=True), kept,
+                                                 vocabulary)
+
+
+def _no_training(*_, **__):
+    raise AssertionError("trained again instead of loading the cache")
 
 
 @pytest.mark.slow

@@ -93,7 +93,8 @@ class TeachScreen(Screen):
                   "signs, or a BVH file)  2. type its name, Teach (ctrl+t)  3. pick another "
                   "take or performer, Recognise (ctrl+r): the robot performs what it "
                   "recognised.  The first Teach trains the library's embedder (a few "
-                  "minutes, once: then it is cached).")
+                  "minutes, once: then it is cached; after a quick teach-a-sign run "
+                  "it is that run's).")
 
     # -- reading the form ----------------------------------------------------------------
     def _config(self) -> ts.TeachConfig:
