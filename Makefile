@@ -19,7 +19,7 @@ run: .venv/.stamp
 test: .venv/.stamp
 	.venv/bin/ruff check .
 	.venv/bin/lint-imports
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q --durations=12
 
 test-fast: .venv/.stamp
 	$(PY) -m pytest -q -m "not slow"
