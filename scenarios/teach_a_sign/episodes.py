@@ -30,7 +30,7 @@ from scenarios.teach_a_sign.data import Demos
 from scenarios.teach_a_sign.lfd import Embedder, perform, teach
 from scenarios.teach_a_sign.library import Example, SignLibrary
 from scenarios.teach_a_sign.protocol import Fold
-from scenarios.teach_a_sign.unseen import OpenSet, open_set_threshold, training_cohort
+from scenarios.teach_a_sign.unseen import OpenSet, cohort_open_set, open_set_threshold
 
 
 def _track(demos: Demos, i: int) -> HandTrack:
@@ -110,8 +110,7 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
     result.metrics["open_set.threshold"] = plain.threshold
     open_set = plain
     if cohort_images is not None:
-        norm = training_cohort(model, cohort_images, config.seed)
-        open_set = OpenSet(open_set_threshold(*cal, norm=norm), norm)
+        open_set = cohort_open_set(model, cohort_images, *cal[1:], config.seed)
         result.metrics["open_set.normalised_threshold"] = open_set.threshold
     embeddings = np.asarray(model.transform(demos.images))
     rows, imitation, pos_errors, rot_errors = [], [], [], []

@@ -113,15 +113,21 @@ def open_set_threshold(model: Any, images: np.ndarray, labels: np.ndarray,
     return float(np.quantile(dist[pairs], recall))
 
 
+def cohort_open_set(model: Any, cohort_images: np.ndarray, images: np.ndarray,
+                    labels: np.ndarray, groups: np.ndarray | None, seed: int = 0) -> OpenSet:
+    """The S-norm open set of `model`: a cohort of `cohort_images` (what it trained on,
+    `training_cohort`) and the cut on scores against it, calibrated on `images` of signs
+    it did not train on (`open_set_threshold`)."""
+    norm = training_cohort(model, cohort_images, seed)
+    return OpenSet(open_set_threshold(model, images, labels, groups, norm=norm), norm)
+
+
 def vocabulary_open_set(model: Any, vocabulary: Vocabulary, seed: int = 0) -> OpenSet:
-    """`model`'s open set from the vocabulary it trained on: a cohort of its training
-    demonstrations and the cut on S-norm scores against it, calibrated on the held-out
-    pseudo-signs (by people other than the example's)."""
-    d = vocabulary.demos
-    norm = training_cohort(model, d.images[vocabulary.train], seed)
-    val = vocabulary.val
-    return OpenSet(open_set_threshold(model, d.images[val], d.labels[val], d.groups[val],
-                                      norm=norm), norm)
+    """`cohort_open_set` from the vocabulary `model` trained on: its training
+    demonstrations as the cohort, the held-out pseudo-signs as the calibration."""
+    d, val = vocabulary.demos, vocabulary.val
+    return cohort_open_set(model, d.images[vocabulary.train], d.images[val], d.labels[val],
+                           d.groups[val], seed)
 
 
 def performer_pairs(groups: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
