@@ -19,10 +19,10 @@ run: .venv/.stamp
 test: .venv/.stamp
 	.venv/bin/ruff check .
 	.venv/bin/lint-imports
-	$(PY) -m pytest -q --durations=12
+	$(PY) -m pytest -q -n auto --dist loadfile --durations=12
 
 test-fast: .venv/.stamp
-	$(PY) -m pytest -q -m "not slow"
+	$(PY) -m pytest -q -n auto --dist loadfile -m "not slow"
 
 tui: .venv/.stamp
 	.venv/bin/hri tui

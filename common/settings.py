@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 from common.errors import UserError
@@ -36,3 +37,19 @@ def cache_dir() -> Path:
         return Path(explicit).expanduser()
     base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
     return Path(base).expanduser() / "hri-console"
+
+
+def write_cache_file(path: Path, data: bytes) -> None:
+    """Write `data` to `path` through a private temporary file renamed into place, so a
+    reader (another process filling the same cache entry, a test worker beside `make
+    run`) sees the old file or the whole new one, never half of it, and two writers never
+    write into each other's temporary file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, partial = tempfile.mkstemp(prefix=f".{path.name}-", suffix=".partial", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(partial, path)
+    except BaseException:
+        Path(partial).unlink(missing_ok=True)
+        raise

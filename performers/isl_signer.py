@@ -15,8 +15,7 @@ millimetres that is what the camera sees, and it keeps the renderer's camera fix
 
 from __future__ import annotations
 
-import os
-import tempfile
+import io
 from dataclasses import dataclass
 from functools import cache
 
@@ -25,7 +24,7 @@ import numpy as np
 from scipy.interpolate import RegularGridInterpolator
 from scipy.optimize import least_squares
 
-from common.settings import cache_dir
+from common.settings import cache_dir, write_cache_file
 from engines import Engine, Scene
 from engines.playback import play
 from performers.isl_gestures import Gesture, sample_path
@@ -139,11 +138,9 @@ def reach_table() -> RegularGridInterpolator:
             table = None  # a damaged cache file is solved again, not trusted
     if table is None or table.shape != shape or not np.all(np.isfinite(table)):
         table = _solve_reach_table()
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, partial = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=".npy", dir=path.parent)
-        with os.fdopen(fd, "wb") as fh:
-            np.save(fh, table)
-        os.replace(partial, path)  # atomic: a concurrent reader sees the old or the new
+        buffer = io.BytesIO()
+        np.save(buffer, table)
+        write_cache_file(path, buffer.getvalue())
     return RegularGridInterpolator((GRID_LATERAL, GRID_UP), table)
 
 

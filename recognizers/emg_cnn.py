@@ -44,7 +44,7 @@ from torch import nn
 from common.errors import UserError
 from common.params import check_ranges
 from common.ranges import AT_LEAST_ONE, NON_NEGATIVE, POSITIVE, Range
-from common.settings import cache_dir, data_dir
+from common.settings import cache_dir, data_dir, write_cache_file
 from recognizers.emg_features import EmgClassifier, emg_example, validate_windows
 from sensors.myo_pretraining import (
     CHANNELS,
@@ -369,7 +369,7 @@ def load_pretrained(model: EmgCNN) -> None:
     root = pretrain_folder(model.pretrain)
     if root is None:
         return
-    from safetensors.torch import load_file, save_file
+    from safetensors.torch import load_file, save
 
     files = sorted(root.glob("*/training0/classe_*.dat"))
     recipe = {"version": PRETRAIN_VERSION, "files": len(files),
@@ -383,10 +383,7 @@ def load_pretrained(model: EmgCNN) -> None:
         state = load_file(path)
     except Exception:  # absent or unreadable: (re)train and store it
         state = _pretrained_state(model, root)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        partial = path.with_suffix(".partial")  # a crash never leaves half a model
-        save_file(state, str(partial), metadata={"recipe": json.dumps(recipe)})
-        partial.replace(path)
+        write_cache_file(path, save(state, metadata={"recipe": json.dumps(recipe)}))
     head = str(len(model.module_) - 1)
     model.module_.load_state_dict({k: v for k, v in state.items()
                                    if not k.startswith(head + ".")}, strict=False)

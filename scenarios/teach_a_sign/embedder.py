@@ -24,7 +24,7 @@ import numpy as np
 
 import recognizers
 from common.errors import UserError
-from common.settings import cache_dir
+from common.settings import cache_dir, write_cache_file
 from recognizers.score_norm import CohortNorm
 from scenarios.components import Component
 from scenarios.config import build_config
@@ -146,16 +146,13 @@ def _load(cls: Any, stem: Path) -> tuple[Any, OpenSet] | None:
 
 def _keep(stem: Path, recipe: dict, model: Any, open_set: OpenSet) -> None:
     weights, meta, cohort = _files(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
     buffer = io.BytesIO()
     np.save(buffer, open_set.cohort.cohort, allow_pickle=False)
     for path, data in ((weights, model.to_bytes()), (cohort, buffer.getvalue()), (
             meta, json.dumps(recipe | {"threshold": open_set.threshold,
                                        "cohort_top_k": open_set.cohort.top_k},
                              indent=1).encode())):
-        partial = path.with_name(path.name + ".partial")  # never half a model
-        partial.write_bytes(data)
-        partial.replace(path)
+        write_cache_file(path, data)
 
 
 def store_embedder(library: SignLibrary, model: Any, open_set: OpenSet,
