@@ -3,7 +3,8 @@
 The robot's memory is a sign library file (SQLite, `--library`, default `signs.db`). A new
 library takes its embedder from `--model` (a `cnn.safetensors` from a teach-a-sign run,
 with `--threshold` from that run's `open_set.threshold`) or, without one, trains the
-small default embedder on synthetic performers first (a few minutes, deterministic).
+small default embedder on synthetic performers first (about two minutes on two free cores,
+once; deterministic for the seed and thread count).
 """
 
 from __future__ import annotations

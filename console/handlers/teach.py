@@ -4,7 +4,7 @@ The robot's memory is a sign library file (SQLite, `--library`, default `signs.d
 library takes its embedder from `--model` (a `cnn.safetensors` from a teach-a-sign run,
 with `--threshold` from that run's `open_set.threshold`) or, without one, trains the
 scenario's embedder spec (`--preset`, default `quick`; `--set embedder.width=16`...) on
-synthetic performers first (a few minutes for the quick preset, deterministic).
+synthetic performers first, on the free cores (about two minutes on two, once).
 """
 
 from __future__ import annotations
@@ -67,8 +67,8 @@ def _library_model(library: SignLibrary, args: argparse.Namespace):
                                           OpenSet(args.threshold)), spec)
     spec = _embedder_spec(args)
     print(f"hri: new library: the {args.preset} preset's embedder ({spec.name}) from the "
-          "cache, else trained (a few minutes, once; a quick teach-a-sign run keeps its "
-          "own)", file=sys.stderr)
+          "cache, else trained (about two minutes on two free cores, once; a quick "
+          "teach-a-sign run keeps its own)", file=sys.stderr)
     return library_embedder(library, spec=spec)
 
 

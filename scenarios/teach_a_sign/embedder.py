@@ -17,14 +17,18 @@ from __future__ import annotations
 import hashlib
 import io
 import json
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import torch
 
 import recognizers
 from common.errors import UserError
 from common.settings import cache_dir, write_cache_file
+from executors.auto import free_cores
 from recognizers.score_norm import CohortNorm
 from scenarios.components import Component
 from scenarios.config import build_config
@@ -57,7 +61,7 @@ def preset_embedder(preset: str = DEFAULT_PRESET) -> Component:
 
 
 def train_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
-                   vocabulary: int | None = None, signers: int = SIGNERS
+                   vocabulary: int | None = None, signers: int = SIGNERS, threads: int = 1
                    ) -> tuple[Any, OpenSet]:
     """An embedder trained on the broad pseudo-sign vocabulary (the quick preset's
     `vocabulary` unless told; none of the 16 paper signs; signed by `signers` people, the
@@ -65,34 +69,53 @@ def train_embedder(spec: Component | None = None, seed: int = 0, performers: int
     demonstrations (`unseen.training_cohort`) and the threshold on S-norm scores against
     it, calibrated on pseudo-signs it did not train on (deterministic for the seed). The
     threshold does not depend on how many signs a library will hold
-    (`unseen.open_set_threshold`): this one is for every library `hri teach` starts."""
+    (`unseen.open_set_threshold`): this one is for every library `hri teach` starts.
+    Trained on `threads` torch threads: one gives the network a scenario run's
+    strict-unseen protocol trains (each of its folds has one thread), bit for bit; more
+    give the same recipe sooner, with float rounding of their own (same threads, same
+    bits)."""
     spec = spec or preset_embedder()
     v = vocabulary_split(_count(vocabulary), performers, DRAW["vocabulary_repeats"], seed,
                          DRAW["validation_fraction"], DRAW["bad_rate"], DRAW["variability"],
                          signers=signers, velocity=DRAW["velocity"])
     d = v.demos
-    model = train_fold(spec.build(seed=seed), d.images[v.train], d.labels[v.train],
-                       d.images[v.val], d.labels[v.val])
+    with _torch_threads(threads):
+        model = train_fold(spec.build(seed=seed), d.images[v.train], d.labels[v.train],
+                           d.images[v.val], d.labels[v.val])
     return model, vocabulary_open_set(model, v, seed)
 
 
+@contextmanager
+def _torch_threads(threads: int) -> Iterator[None]:
+    before = torch.get_num_threads()
+    torch.set_num_threads(max(1, threads))
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
+
+
 def cached_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
-                    vocabulary: int | None = None, signers: int = SIGNERS
-                    ) -> tuple[Any, OpenSet]:
+                    vocabulary: int | None = None, signers: int = SIGNERS,
+                    threads: int | None = None) -> tuple[Any, OpenSet]:
     """`train_embedder`'s result, trained once per spec and seed and kept under the user
     cache folder (`<cache>/teach-a-sign/embedder-<key>.safetensors`, its threshold beside
     it in JSON and its cohort in `.cohort.npy`: all loaded without pickle). An embedder
-    without a checkpoint format is trained every time."""
+    without a checkpoint format is trained every time. A training here has the cores
+    nobody else is using (`threads`, default: the free cores, at least one): a user
+    waiting on `hri teach` gets the network in about two thirds of one thread's time on
+    two cores; the entry records how many threads trained it."""
     spec = spec or preset_embedder()
     cls = recognizers.get(spec.name)
-    if not hasattr(cls, "load"):
-        return train_embedder(spec, seed, performers, vocabulary, signers)
     stem, recipe = _entry(spec, seed, performers, _count(vocabulary), signers)
-    kept = _load(cls, stem)
+    kept = _load(cls, stem) if hasattr(cls, "load") else None
     if kept is not None:
         return kept
-    model, open_set = train_embedder(spec, seed, performers, vocabulary, signers)
-    _keep(stem, recipe, model, open_set)
+    threads = threads or max(1, free_cores())
+    if not hasattr(cls, "load"):
+        return train_embedder(spec, seed, performers, vocabulary, signers, threads)
+    model, open_set = train_embedder(spec, seed, performers, vocabulary, signers, threads)
+    _keep(stem, recipe | {"threads": threads}, model, open_set)
     return model, open_set
 
 
@@ -107,7 +130,8 @@ def keep_run_embedder(config: TeachASignConfig, model: Any, vocabulary: Vocabula
     stem, recipe = _entry(config.embedder, config.seed, config.performers, config.vocabulary,
                           SIGNERS)
     if _load(type(model), stem) is None:
-        _keep(stem, recipe, model, vocabulary_open_set(model, vocabulary, config.seed))
+        _keep(stem, recipe | {"threads": 1}, model,
+              vocabulary_open_set(model, vocabulary, config.seed))
     return True
 
 

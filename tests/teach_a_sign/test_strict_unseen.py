@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 import torch
@@ -127,9 +129,37 @@ def test_a_damaged_cached_embedder_is_trained_again(tmp_path, monkeypatch) -> No
     monkeypatch.setenv("HRI_CACHE_DIR", str(tmp_path))
     spec = Component("recognizer", "triplet-cnn", (("width", 4), ("max_epochs", 1),
                                                    ("learning_rate", 0.05)))
-    _, open_set = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2)
+    # one thread both times: the same bits (the free cores' count may change in between)
+    _, open_set = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2,
+                                  threads=1)
     (cohort,) = (tmp_path / "teach-a-sign").glob("*.cohort.npy")
     cohort.write_bytes(b"not an array")
-    _, again = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2)
+    _, again = cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2,
+                               threads=1)
     np.testing.assert_array_equal(again.cohort.cohort, open_set.cohort.cohort)
     assert np.load(cohort).shape == open_set.cohort.cohort.shape  # and kept again
+
+
+def test_a_cold_cache_trains_on_the_free_cores_and_records_how_many(tmp_path,
+                                                                    monkeypatch) -> None:
+    monkeypatch.setenv("HRI_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(embedder_module, "free_cores", lambda: 2)
+    seen = []
+    real_fit = embedder_module.train_fold
+
+    def fit_and_count(*args):
+        seen.append(torch.get_num_threads())
+        return real_fit(*args)
+
+    monkeypatch.setattr(embedder_module, "train_fold", fit_and_count)
+    spec = Component("recognizer", "triplet-cnn", (("width", 4), ("max_epochs", 1),
+                                                   ("learning_rate", 0.05)))
+    before = torch.get_num_threads()
+    cached_embedder(spec, seed=0, performers=2, vocabulary=12, signers=2)
+    assert seen == [2] and torch.get_num_threads() == before  # and given back
+    (meta,) = (tmp_path / "teach-a-sign").glob("*.json")
+    assert json.loads(meta.read_text())["threads"] == 2
+    # a busy machine still trains, on one thread
+    monkeypatch.setattr(embedder_module, "free_cores", lambda: 0)
+    cached_embedder(spec, seed=1, performers=2, vocabulary=12, signers=2)
+    assert seen == [2, 1]

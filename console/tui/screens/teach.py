@@ -92,9 +92,9 @@ class TeachScreen(Screen):
         self._say("1. pick a demonstration (a synthetic performer signing one of the 16 "
                   "signs, or a BVH file)  2. type its name, Teach (ctrl+t)  3. pick another "
                   "take or performer, Recognise (ctrl+r): the robot performs what it "
-                  "recognised.  The first Teach trains the library's embedder (a few "
-                  "minutes, once: then it is cached; after a quick teach-a-sign run "
-                  "it is that run's).")
+                  "recognised.  The first Teach trains the library's embedder (about "
+                  "two minutes on two free cores, once: then it is cached; after a quick "
+                  "teach-a-sign run it is that run's).")
 
     # -- reading the form ----------------------------------------------------------------
     def _config(self) -> ts.TeachConfig:
