@@ -60,7 +60,8 @@ class TeachASignConfig:
     seed: int = setting(0, "seeds every random draw", "protocol", NON_NEGATIVE)
     folds: int = setting(16, "leave-one-class-out folds run (synthetic)", "protocol",
                          AT_LEAST_ONE)
-    auslan_folds: int = setting(5, "class-disjoint folds on Auslan (95 classes → 5 × 19)",
+    auslan_folds: int = setting(5, "class-disjoint folds on Auslan (95 classes → 5 × 19; "
+                                "quick: 4, two rounds on two workers)",
                                 "protocol", Range(2))
     strict_k: int = setting(4, "classes held out together in the strict protocol",
                             "protocol", AT_LEAST_ONE)
@@ -89,8 +90,11 @@ class TeachASignConfig:
     frame_height: int = setting(240, "rendered frame height (pixels)", "output", Range(16))
 
 
+# Auslan in 4 class-disjoint folds (71 training classes each, not 76): two full rounds on a
+# pool of two, where 5 leave one core idle for the last fold's whole training
+# (`--dataset auslan`: 88 s `wall_time_s` against 128 s, the same session, 2026-12-23)
 QUICK = {"performers": 6, "vocabulary": 200, "folds": 4, "strict_folds": 1, "performer_folds": 1,
-         "rounds": 300, "eval_repeats": 2, "dtw_step": 3, "episodes": 3,
+         "auslan_folds": 4, "rounds": 300, "eval_repeats": 2, "dtw_step": 3, "episodes": 3,
          "embedder.width": 8, "embedder.learning_rate": 0.05, "embedder.anchor_repeats": 3,
          "embedder.max_epochs": 40, "embedder.negative_pool": 8, "embedder.derivatives": True}
 # the paper's budget, spelled out: hours on 2 CPU cores (negative_pool 8: each triplet's
@@ -112,4 +116,4 @@ PRESET_HELP = {"quick": "6 performers, 4 folds, a width-8 CNN on state images an
                          "rates of change for 40 epochs: minutes",
                "paper": "the paper's budget (16 folds, 200 epochs, SGD 0.001): hours",
                "auslan": "the Auslan recordings, a width-16 CNN, one drifted copy per "
-                         "training demonstration: holds across days (about 4 minutes)"}
+                         "training demonstration: holds across days (about 3 minutes)"}
