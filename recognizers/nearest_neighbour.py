@@ -24,8 +24,6 @@ from sklearn.utils.validation import (
     check_X_y,
     validate_data,
 )
-from tslearn.metrics import cdist_dtw
-from tslearn.utils import to_time_series_dataset
 
 from common.errors import UserError
 from common.params import check_ranges
@@ -38,6 +36,8 @@ FLOATS = (np.float64, np.float32)
 
 def series_dataset(series: list[np.ndarray], step: int = 1) -> np.ndarray:
     """Ragged frames × channels series → tslearn's NaN-padded (n, T, channels) array."""
+    from tslearn.utils import to_time_series_dataset  # here: see `DtwOneNN.pairwise`
+
     if not series:
         raise UserError("no demonstrations given")
     return to_time_series_dataset([np.asarray(s, float)[::step] for s in series])
@@ -195,6 +195,11 @@ class DtwOneNN(ClassifierMixin, BaseEstimator):
         Y = None if Y is None else self._check(Y, reset=None if fitted is None else False)
         if not kw:  # tslearn's DTW compiled over all pairs on all cores (34× tslearn)
             return dtw_distances(X, Y)
+        # imported where used: tslearn (and the numba it loads) costs every process that
+        # imports this module about half a second, a fold's worker among them, which
+        # trains a CNN and never computes a DTW distance
+        from tslearn.metrics import cdist_dtw
+
         return cdist_dtw(X, Y, **kw)
 
     def predict(self, X: np.ndarray) -> np.ndarray:

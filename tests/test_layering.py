@@ -83,6 +83,16 @@ def test_importing_scenarios_does_not_load_textual():
     assert out.stdout.strip().splitlines()[-1] == "False"
 
 
+def test_a_fold_worker_does_not_load_tslearn():
+    """What a teach-a-sign fold's worker preloads (`executors.Executor.prestart`) leaves
+    tslearn out: it trains a CNN, and tslearn costs each worker's start-up ~0.3 s."""
+    code = ("import sys, scenarios.teach_a_sign.protocol, recognizers.triplet_cnn\n"
+            "print('tslearn' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True, cwd=ROOT)
+    assert out.stdout.strip().splitlines()[-1] == "False"
+
+
 @pytest.mark.parametrize("contract", ["console reaches sensors, performers, recognizers "
                                       "only via scenarios",
                                       "scenario packages are independent of each other"])
