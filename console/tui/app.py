@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import contextlib
 import importlib
+import os
+import sys
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Protocol
@@ -63,6 +65,17 @@ class HriApp(App):
         freeze_heap()
         if self.start_scenario is not None:
             self.call_after_refresh(self.open_configure, self.start_scenario)
+        if not self.is_headless and _terminal_attached():
+            self.set_interval(1.0, self._quit_if_terminal_gone)
+
+    async def _quit_if_terminal_gone(self) -> None:
+        """Quit (cancelling runs, as `q` does) once the terminal has hung up: a closed
+        window or a dropped ssh session whose hang-up signal did not reach this process
+        (`make tui` runs it under make, which takes that signal itself). Textual's input
+        thread reads end-of-file from a hung-up terminal over and over, so the app would
+        otherwise keep one core busy until killed."""
+        if not _terminal_attached():
+            await self.action_quit()
 
     # -- navigation ----------------------------------------------------------------------
     def scenario(self, name: str) -> Scenario:
@@ -140,3 +153,9 @@ class HriApp(App):
             with contextlib.suppress(WorkerFailed, WorkerCancelled, WorkerError):
                 await worker.wait()
         self.exit()
+
+
+def _terminal_attached() -> bool:
+    """Whether standard input is still a terminal (a hung-up one no longer is)."""
+    stdin = sys.__stdin__
+    return stdin is not None and os.isatty(stdin.fileno())

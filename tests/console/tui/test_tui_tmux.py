@@ -80,3 +80,50 @@ def test_hri_tui_runs_a_scenario_in_a_real_terminal(tmp_path: Path):
         assert not alive(session), "q did not quit the app"
     finally:
         subprocess.run(["tmux", "-L", SOCKET, "kill-server"], capture_output=True)
+
+
+def _descendants(pid: int) -> list[int]:
+    found, todo = [], [pid]
+    while todo:
+        here = todo.pop()
+        for task in Path(f"/proc/{here}/task").glob("*/children"):
+            kids = [int(k) for k in task.read_text().split()]
+            found += kids
+            todo += kids
+    return found
+
+
+def _running(pid: int) -> bool:
+    status = Path(f"/proc/{pid}/status")
+    try:
+        return "\nState:\tZ" not in status.read_text()
+    except OSError:  # gone
+        return False
+
+
+def test_hri_tui_quits_when_its_terminal_hangs_up(tmp_path: Path):
+    """Closing the terminal ends the app even when the hang-up signal does not reach it
+    (`make tui`: make takes it; here a shell that ignores it, as its child then does),
+    instead of leaving it reading end-of-file in a loop on one core."""
+    socket = f"hri-hup-{uuid.uuid4().hex[:8]}"
+    env = f"MUJOCO_GL=egl OMP_NUM_THREADS=1 HRI_RUNS_DIR={tmp_path / 'runs'}"
+    run = ["tmux", "-L", socket]
+    subprocess.run([*run, "new-session", "-d", "-s", "hup", "-x", "100", "-y", "30",
+                    f"sh -c 'trap \"\" HUP; cd {os.getcwd()} && env {env} {HRI} tui; true'"],
+                   check=True)
+    try:
+        shell = int(subprocess.run([*run, "list-panes", "-t", "hup", "-F", "#{pane_pid}"],
+                                   check=True, capture_output=True, text=True).stdout)
+        deadline = time.monotonic() + 60
+        while "Scenarios" not in subprocess.run([*run, "capture-pane", "-p", "-t", "hup"],
+                                                capture_output=True, text=True).stdout:
+            assert time.monotonic() < deadline, "the home screen never painted"
+            time.sleep(0.3)
+        (app,) = [p for p in _descendants(shell) if b"tui" in Path(
+            f"/proc/{p}/cmdline").read_bytes()]
+    finally:
+        subprocess.run([*run, "kill-server"], capture_output=True)  # the terminal hangs up
+    deadline = time.monotonic() + 20
+    while _running(app) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not _running(app), "the app outlived its terminal"
