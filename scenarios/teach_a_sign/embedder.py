@@ -107,15 +107,15 @@ def cached_embedder(spec: Component | None = None, seed: int = 0, performers: in
     two cores; the entry records how many threads trained it."""
     spec = spec or preset_embedder()
     cls = recognizers.get(spec.name)
+    keeps = hasattr(cls, "load")
     stem, recipe = _entry(spec, seed, performers, _count(vocabulary), signers)
-    kept = _load(cls, stem) if hasattr(cls, "load") else None
+    kept = _load(cls, stem) if keeps else None
     if kept is not None:
         return kept
     threads = threads or max(1, free_cores())
-    if not hasattr(cls, "load"):
-        return train_embedder(spec, seed, performers, vocabulary, signers, threads)
     model, open_set = train_embedder(spec, seed, performers, vocabulary, signers, threads)
-    _keep(stem, recipe | {"threads": threads}, model, open_set)
+    if keeps:
+        _keep(stem, recipe | {"threads": threads}, model, open_set)
     return model, open_set
 
 
