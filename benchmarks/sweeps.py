@@ -5,11 +5,12 @@ preset's budget (synthetic glove data). Wall times are reported as speed-ups ove
 (target: 2 workers ≥ 1.7× on a 2-core machine), with a check that every executor gave
 the serial run's validation losses bit for bit; then the per-job overhead of each
 executor on trivial jobs (`operator.add`), once its workers are up, and its start-up
-time. Every executor is timed twice, like with like: from nothing (serial: the first
-training of this process, which pays torch's first-optimizer import and kernel set-up;
-a pool: its start, the workers' imports and the same first-training costs in each) and
-warm (serial: the same folds again; a pool: a fresh one, prestarted with the modules a
-fold needs and each worker held for a second, outside the figure, so each has started).
+time. Every executor is timed twice, like with like: from nothing, in a fresh process
+of this script that has built the jobs, as a user's script has (serial: that process's
+first training, which pays torch's first-optimizer import and kernel set-up; a pool: its
+start, the workers' imports and the same first-training costs in each), and warm (serial:
+the same folds again; a pool: a fresh one, prestarted with the modules a fold needs and
+each worker held for a second, outside the figure, so each has started).
 Each fold's own CPU seconds are measured too, because on a crowded machine the wall time
 says more about the crowd than about the executor.
 Prints one JSON object.
@@ -24,6 +25,7 @@ from __future__ import annotations
 import json
 import operator
 import os
+import subprocess
 import sys
 import time
 
@@ -71,14 +73,32 @@ def hold(seconds: float) -> int:
     return os.getpid()
 
 
-def timed_folds(name: str, jobs: list[tuple]) -> tuple[dict, list[np.ndarray]]:
-    """The folds from nothing on a fresh executor (`total_s`: what a user waits for), then
-    on a warm one (`warm_s`: prestarted and every worker up before the clock starts); the
-    folds' CPU seconds are the warm run's."""
+def cold_folds(name: str) -> tuple[dict, list[np.ndarray]]:
+    """The folds from nothing on a fresh `name` executor, in a fresh process of this
+    script (`--cold NAME`): nothing this process has trained or warmed is inherited by
+    a forked worker. Its wall time (`total_s`: what a user waits for), how the local
+    pool started its workers, and the curves."""
+    out = subprocess.run([sys.executable, os.path.abspath(__file__), "--cold", name],
+                         check=True, capture_output=True, text=True).stdout
+    cold = json.loads(out.strip().splitlines()[-1])
+    return cold, [np.array(curve) for curve in cold.pop("curves")]
+
+
+def print_cold(name: str) -> None:
+    jobs = fold_jobs()
     t0 = time.perf_counter()
     with make_executor(name, workers=WORKERS) as executor:
-        cold = map_jobs(executor, fit_fold, jobs)
-    total = time.perf_counter() - t0
+        done = map_jobs(executor, fit_fold, jobs)
+        started = getattr(executor, "start_method", None)  # the local pool's
+    print(json.dumps({"total_s": time.perf_counter() - t0, "start_method": started,
+                      "curves": [curve.tolist() for curve, _ in done]}))
+
+
+def timed_folds(name: str, jobs: list[tuple]) -> tuple[dict, list[np.ndarray]]:
+    """The folds from nothing (`cold_folds`), then on a warm executor in this process
+    (`warm_s`: prestarted and every worker up before the clock starts); the folds' CPU
+    seconds are the warm run's."""
+    first, cold = cold_folds(name)
     t0 = time.perf_counter()
     with make_executor(name, workers=WORKERS) as executor:
         executor.prestart(PRELOAD)
@@ -88,8 +108,8 @@ def timed_folds(name: str, jobs: list[tuple]) -> tuple[dict, list[np.ndarray]]:
         end = time.perf_counter()
     cpu = sum(c for _, c in done)
     curves = [curve for curve, _ in done]
-    same = all(np.array_equal(a, b) for (a, _), b in zip(cold, curves, strict=True))
-    return {"total_s": total, "warm_s": end - ready, "startup_s": ready - t0,
+    same = all(np.array_equal(a, b) for a, b in zip(cold, curves, strict=True))
+    return {**first, "warm_s": end - ready, "startup_s": ready - t0,
             "cpu_per_fold_s": cpu / len(done), "cores_obtained": cpu / (end - ready),
             "cold_equals_warm": same}, curves
 
@@ -108,6 +128,7 @@ def trivial_overhead(name: str) -> dict:
 def main() -> None:
     conditions = Conditions()
     jobs = fold_jobs()
+    fit_fold(*jobs[0])  # this process's first training, which warm runs have behind them
     serial, serial_curves = timed_folds("serial", jobs)
     out: dict = {"benchmark": "sweeps", "cores": os.cpu_count(), "workers": WORKERS,
                  "cells": f"{FOLDS} teach-a-sign quick-preset leave-one-class-out folds",
@@ -119,6 +140,7 @@ def main() -> None:
         times, curves = timed_folds(name, jobs)
         out[name] = {
             "total_s": round(times["total_s"], 2),
+            "workers_started_by": times["start_method"] or "dask nanny (spawn)",
             "startup_and_warm_up_s": round(times["startup_s"], 2),
             "folds_on_warm_workers_s": round(times["warm_s"], 2),
             "speedup_vs_serial": round(serial["total_s"] / times["total_s"], 2),
@@ -136,4 +158,7 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:2] == ["--cold"]:
+        print_cold(sys.argv[2])
+    else:
+        main()

@@ -1,7 +1,8 @@
-"""The local executor: a pool of fresh one-thread worker processes on this machine."""
+"""The local executor: a pool of one-thread worker processes on this machine."""
 
 from __future__ import annotations
 
+import os
 import queue
 import signal
 from collections.abc import Sequence
@@ -34,6 +35,22 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def default_start_method() -> str:
+    """`"fork"` when this process runs a single thread, `"spawn"` otherwise.
+
+    A forked worker starts with what this process has imported (torch, scikit-learn:
+    about 3 s of every spawned worker's start-up), and with one thread nothing can hold
+    a lock across the fork; a GL context or a torch thread pool of this process also
+    means threads, so neither is ever inherited. The count is the kernel's (every thread,
+    not only Python's); where it cannot be read, workers are spawned.
+    """
+    try:
+        threads = len(os.listdir("/proc/self/task"))
+    except OSError:
+        return "spawn"
+    return "fork" if threads == 1 else "spawn"
+
+
 def _init_local_worker(channel: _QueueChannel, modules: tuple[str, ...]) -> None:
     _ignore_sigint()
     limit_threads()
@@ -42,23 +59,30 @@ def _init_local_worker(channel: _QueueChannel, modules: tuple[str, ...]) -> None
 
 
 class LocalExecutor(Executor):
-    """A `ProcessPoolExecutor` of fresh ("spawn") processes, one torch thread each.
+    """A `ProcessPoolExecutor` of worker processes, one torch thread each.
 
-    Spawned, not forked, so no GL context or torch thread pool of this process is
-    inherited. A worker that dies breaks the whole pool (that is how the standard
-    library's pool reports it); the pool is then replaced and its unfinished jobs are
-    submitted again, each counted as an attempt only if it had started.
+    Workers are forked when this process runs one thread (a script under
+    `OMP_NUM_THREADS=1`; numpy's BLAS pool is a thread) and spawned otherwise (`hri run`'s
+    progress bar, the TUI, a test runner's worker, a GL renderer); `start_method` names
+    what the pool in use was given, or forces one ("fork" or "spawn"). A worker that dies breaks
+    the whole pool (that is how the standard library's pool reports it); the pool is then
+    replaced, its start method chosen again, and its unfinished jobs are submitted again,
+    each counted as an attempt only if it had started.
     """
 
     name = "local"
 
-    def __init__(self, workers: int | None = None, max_attempts: int = 3) -> None:
+    def __init__(self, workers: int | None = None, max_attempts: int = 3,
+                 start_method: str | None = None) -> None:
         super().__init__(workers or cores(), max_attempts)
         import multiprocessing
         from multiprocessing.managers import SyncManager
 
-        self._ctx = multiprocessing.get_context("spawn")
-        self._manager = SyncManager(ctx=self._ctx)
+        if start_method not in (None, "fork", "spawn"):
+            raise ValueError(f"start_method must be 'fork' or 'spawn', got {start_method!r}")
+        self._forced = start_method
+        self.start_method = start_method or default_start_method()
+        self._manager = SyncManager(ctx=multiprocessing.get_context(self.start_method))
         self._manager.start(_ignore_sigint)
         self._queue = self._manager.Queue()
         self._pool: ProcessPoolExecutor | None = None
@@ -66,17 +90,22 @@ class LocalExecutor(Executor):
         self._preload: tuple[str, ...] = ()
 
     def prestart(self, modules: Sequence[str] = ()) -> None:
-        """Spawn every worker now (a pool spawns them one per submitted job otherwise);
+        """Start every worker now (a pool starts them one per submitted job otherwise);
         each preloads `modules`, and so does every worker of a pool that replaces this
         one after a crash."""
         self._preload = tuple(modules)
         pool = self._ensure_pool()
         for _ in range(self.workers):
-            pool.submit(int)  # a no-op that makes the pool spawn a worker
+            pool.submit(int)  # a no-op that makes the pool start a worker
 
     def _ensure_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=self._ctx,
+            import multiprocessing
+
+            self.start_method = self._forced or default_start_method()
+            self._pool = ProcessPoolExecutor(self.workers,
+                                             mp_context=multiprocessing.get_context(
+                                                 self.start_method),
                                              initializer=_init_local_worker,
                                              initargs=(_QueueChannel(self._queue),
                                                        self._preload))

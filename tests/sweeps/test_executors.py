@@ -3,7 +3,12 @@ job errors come back as text; a job whose worker dies is retried, up to a limit.
 
 from __future__ import annotations
 
+import json
 import os
+import subprocess
+import sys
+import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -100,6 +105,56 @@ def test_folds_as_jobs_give_the_serial_weights_bit_for_bit(local, dask_local_clu
             assert np.array_equal(a["val_loss"], b["val_loss"])
             assert all(np.array_equal(a["weights"][k], b["weights"][k]) for k in a["weights"])
     assert not np.array_equal(serial[0]["val_loss"], serial[1]["val_loss"])
+
+
+#: a script that, like a user's, builds its jobs and maps them on the local pool
+FORKED_POOL = """
+import json, sys
+import sweep_jobs
+from executors import Job, make_executor, map_jobs
+with make_executor("local", workers=2) as executor:
+    method = executor.start_method
+    folds = map_jobs(executor, sweep_jobs.fit_fold, [(0, 3), (1, 3)])
+    retried = list(executor.run([Job(sweep_jobs.die_once, (sys.argv[1], 5)),
+                                 Job(sweep_jobs.square, (4,))]))
+print(json.dumps({"method": method, "val_loss": [f["val_loss"].tolist() for f in folds],
+                  "retried": sorted((o.index, o.value, o.attempts) for o in retried)}))
+"""
+
+
+def test_a_one_thread_process_forks_its_workers_and_gets_the_serial_numbers(tmp_path):
+    """Forked workers start with the script's imports; the numbers stay the serial run's,
+    and a worker that dies is still replaced."""
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",  # no BLAS pool
+           "PYTHONPATH": os.pathsep.join([str(Path(sweep_jobs.__file__).parent), *sys.path])}
+    out = subprocess.run([sys.executable, "-c", FORKED_POOL, str(tmp_path / "marker")],
+                         env=env, capture_output=True, text=True, timeout=300, check=True)
+    forked = json.loads(out.stdout.strip().splitlines()[-1])
+    assert forked["method"] == "fork"
+    serial = map_jobs(make_executor("serial"), sweep_jobs.fit_fold, [(0, 3), (1, 3)])
+    assert forked["val_loss"] == [f["val_loss"].tolist() for f in serial]
+    died, square = forked["retried"]
+    assert died == [0, 5, 2] and square[:2] == [1, 16]  # the second job's attempts: 1 or 2
+
+
+def test_workers_are_spawned_while_another_thread_runs_here():
+    """A thread may hold a lock when the process forks; the child would wait on it for
+    ever. So while one runs, the pool spawns fresh interpreters instead."""
+    from executors.local import LocalExecutor, default_start_method
+
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait)
+    other.start()
+    try:
+        assert default_start_method() == "spawn"
+        with LocalExecutor(workers=1) as executor:
+            assert map_jobs(executor, sweep_jobs.square, [(5,)]) == [25]
+            assert executor.start_method == "spawn"
+    finally:
+        stop.set()
+        other.join()
+    with pytest.raises(ValueError, match="'fork' or 'spawn'"):
+        LocalExecutor(workers=1, start_method="forkserver")
 
 
 def test_dask_workers_do_not_trim_malloc(dask_local_cluster):
