@@ -16,7 +16,7 @@ import socket
 import sys
 import time
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -126,6 +126,20 @@ def limit_threads() -> None:
     if torch.get_num_interop_threads() != 1:
         with contextlib.suppress(RuntimeError):  # inter-op pool already started here
             torch.set_num_interop_threads(1)
+
+
+@contextlib.contextmanager
+def torch_threads(threads: int) -> Iterator[None]:
+    """Run the block on `threads` torch threads (at least one), then give this process
+    back the count it had: a job that must match a pool worker's bits runs on one."""
+    import torch
+
+    before = torch.get_num_threads()
+    torch.set_num_threads(max(1, threads))
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before)
 
 
 def preload(modules: Sequence[str]) -> None:

@@ -10,6 +10,7 @@ from executors.base import Executor
 from executors.jobs import (
     Job,
     run_job,
+    torch_threads,
 )
 
 
@@ -39,17 +40,11 @@ class SerialExecutor(Executor):
         takes); it is done either way."""
         handle = handles[0]
         if handle in self._queued:
-            import torch
-
             tag, job = self._queued.pop(handle)
-            before = torch.get_num_threads()
-            torch.set_num_threads(1)
-            try:
+            with torch_threads(1):
                 self._results[handle] = run_job(tag, job.fn, job.args,
                                                 _ListChannel(self._pending, self._absorb_now),
                                                 stop=self._should_stop)
-            finally:
-                torch.set_num_threads(before)
         return [handle]
 
     def _collect(self, handle: int) -> tuple[str, Any]:

@@ -17,18 +17,16 @@ from __future__ import annotations
 import hashlib
 import io
 import json
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import torch
 
 import recognizers
 from common.errors import UserError
 from common.settings import cache_dir, write_cache_file
 from executors.auto import free_cores
+from executors.jobs import torch_threads
 from recognizers.score_norm import CohortNorm
 from scenarios.components import Component
 from scenarios.config import build_config
@@ -79,20 +77,10 @@ def train_embedder(spec: Component | None = None, seed: int = 0, performers: int
                          DRAW["validation_fraction"], DRAW["bad_rate"], DRAW["variability"],
                          signers=signers, velocity=DRAW["velocity"])
     d = v.demos
-    with _torch_threads(threads):
+    with torch_threads(threads):
         model = train_fold(spec.build(seed=seed), d.images[v.train], d.labels[v.train],
                            d.images[v.val], d.labels[v.val])
     return model, vocabulary_open_set(model, v, seed)
-
-
-@contextmanager
-def _torch_threads(threads: int) -> Iterator[None]:
-    before = torch.get_num_threads()
-    torch.set_num_threads(max(1, threads))
-    try:
-        yield
-    finally:
-        torch.set_num_threads(before)
 
 
 def cached_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
