@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import queue
 import signal
 from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from multiprocessing.context import BaseContext
+from multiprocessing.managers import SyncManager
 from typing import Any
 
 from executors.base import Executor, cores
@@ -75,14 +78,10 @@ class LocalExecutor(Executor):
     def __init__(self, workers: int | None = None, max_attempts: int = 3,
                  start_method: str | None = None) -> None:
         super().__init__(workers or cores(), max_attempts)
-        import multiprocessing
-        from multiprocessing.managers import SyncManager
-
         if start_method not in (None, "fork", "spawn"):
             raise ValueError(f"start_method must be 'fork' or 'spawn', got {start_method!r}")
         self._forced = start_method
-        self.start_method = start_method or default_start_method()
-        self._manager = SyncManager(ctx=multiprocessing.get_context(self.start_method))
+        self._manager = SyncManager(ctx=self._context())
         self._manager.start(_ignore_sigint)
         self._queue = self._manager.Queue()
         self._pool: ProcessPoolExecutor | None = None
@@ -98,14 +97,14 @@ class LocalExecutor(Executor):
         for _ in range(self.workers):
             pool.submit(int)  # a no-op that makes the pool start a worker
 
+    def _context(self) -> BaseContext:
+        """How the next processes start, chosen now (the threads running change)."""
+        self.start_method = self._forced or default_start_method()
+        return multiprocessing.get_context(self.start_method)
+
     def _ensure_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            import multiprocessing
-
-            self.start_method = self._forced or default_start_method()
-            self._pool = ProcessPoolExecutor(self.workers,
-                                             mp_context=multiprocessing.get_context(
-                                                 self.start_method),
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=self._context(),
                                              initializer=_init_local_worker,
                                              initargs=(_QueueChannel(self._queue),
                                                        self._preload))
