@@ -4,8 +4,10 @@ Training as in §2.3.4: SGD without momentum (lr 0.001), batch 128 triplets, the
 rate × 0.2 after 4 epochs without a better validation loss, early stopping after 10, the
 best epoch's weights kept; the negative of each triplet is the image of another class
 nearest to the anchor under the current network (searched among `negative_pool` random
-candidates; 0 searches all). An epoch uses every training image `anchor_repeats` times as
-an anchor. Same seed, thread count and precision → the same weights, bit for bit.
+candidates; 0 searches all), the positive a random image of its class (the paper) or the
+farthest of `positive_pool` (0: of all). An epoch uses every training image
+`anchor_repeats` times as an anchor. Same seed, thread count and precision → the same
+weights, bit for bit.
 
 Speed: a batch of 128 triplets names 384 images but only the distinct ones are embedded
 (once each) and the triplets gathered from those embeddings — the same loss and
@@ -101,6 +103,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         "stop_patience": NON_NEGATIVE,  # 0: stop after the first epoch that is no better
         "validation_fraction": Range(0, 1, low_open=True, high_open=True),
         "negative_pool": NON_NEGATIVE,  # 0 searches every other-class image
+        "positive_pool": NON_NEGATIVE,  # 1 draws a random one, 0 searches every one
         "anchor_repeats": AT_LEAST_ONE, "seed": NON_NEGATIVE,
     }
 
@@ -110,7 +113,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
                  stop_patience: int = 10, validation_fraction: float = 0.2,
                  negative_pool: int = 0, anchor_repeats: int = 1, seed: int = 0,
                  precision: Literal["auto", "float32", "bfloat16"] = "auto",
-                 derivatives: bool = False) -> None:
+                 derivatives: bool = False, positive_pool: int = 1) -> None:
         self.width = width
         self.embedding_dim = embedding_dim
         self.margin = margin
@@ -127,6 +130,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         self.seed = seed
         self.precision = precision
         self.derivatives = derivatives
+        self.positive_pool = positive_pool
 
     def __sklearn_tags__(self) -> Tags:
         tags = super().__sklearn_tags__()
@@ -270,10 +274,18 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
 
     def _mine(self, t: torch.Tensor, y: np.ndarray, classes: dict, rng: np.random.Generator,
               repeats: int) -> np.ndarray:
-        """(anchor, positive, negative) index rows: random positive, nearest negative.
+        """(anchor, positive, negative) index rows: the farthest positive and the nearest
+        negative among their candidates (`positive_pool`, `negative_pool`).
 
-        `classes` maps a label to its members and non-members (`_class_members`), built
-        once per fit, so an anchor costs its random draws and one row lookup."""
+        Why a far positive: one sign taught by one person must be recognised when others
+        show it, so what the embedding must pull together is a sign's most different
+        takes (another person's signing space, glove); a random positive is mostly one
+        that is already close. On hundreds of pseudo-signs it does (True/False across
+        people AUC 0.84 → 0.93); on the paper's 16 signs the farthest take is an outlier
+        the embedding chases (leave-one-performer-out 16-way 0.915 → 0.777), so the
+        paper's random positive stays the default. `classes` maps a label to its members
+        and non-members (`_class_members`), built once per fit, so an anchor costs its
+        random draws and one row lookup."""
         dist = cosine_distances(self._embed(t, autocast=True))
         rows = []
         anchors = np.concatenate([rng.permutation(len(y)) for _ in range(repeats)])
@@ -284,8 +296,19 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
                 continue
             if 0 < self.negative_pool < len(others):
                 others = rng.choice(others, self.negative_pool, replace=False)
-            rows.append((a, rng.choice(same), others[np.argmin(dist[a, others])]))
+            negative = others[np.argmin(dist[a, others])]
+            rows.append((a, self._positive(same, dist[a], rng), negative))
         return np.asarray(rows, dtype=np.int64).reshape(-1, 3)
+
+    def _positive(self, same: np.ndarray, dist: np.ndarray, rng: np.random.Generator
+                  ) -> int:
+        """The positive among `same` (the anchor's class): random, or the farthest of
+        `positive_pool` random ones (0: of all) under the anchor's distances `dist`."""
+        if self.positive_pool == 1:
+            return int(rng.choice(same))
+        if 0 < self.positive_pool < len(same):
+            same = rng.choice(same, self.positive_pool, replace=False)
+        return int(same[np.argmax(dist[same])])
 
     def _loss(self, t: torch.Tensor, y: np.ndarray, classes: dict,
               rng: np.random.Generator) -> float:

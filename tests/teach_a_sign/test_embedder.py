@@ -13,10 +13,16 @@ from tslearn.metrics import cdist_dtw
 from common.errors import UserError
 from recognizers.check import check_recognizer
 from recognizers.embedding_net import StateImageNet, count_parameters, triplet_loss
-from recognizers.metrics import dtw_distances, euclidean_distances
+from recognizers.metrics import cosine_distances, dtw_distances, euclidean_distances
 from recognizers.nearest_neighbour import DtwOneNN, series_dataset
 from recognizers.nway import draw_rounds, nway_accuracy
-from recognizers.triplet_cnn import TripletCNN, as_images, bf16_supported, resolve_precision
+from recognizers.triplet_cnn import (
+    TripletCNN,
+    _class_members,
+    as_images,
+    bf16_supported,
+    resolve_precision,
+)
 
 torch.set_num_threads(1)
 
@@ -77,6 +83,25 @@ def test_training_lowers_the_loss_and_the_lr_schedule_follows_the_paper() -> Non
     assert len(h["val_loss"]) < 30 or h["lr"][-1] <= 0.05
     assert all(lr in (0.05, 0.01, 0.002, 0.0004) or lr < 0.0004 for lr in
                np.round(h["lr"], 10))
+
+
+def test_positives_are_the_farthest_of_their_pool_or_random_as_in_the_paper(tmp_path) -> None:
+    X, y = TripletCNN.example_data(1)
+    model = TripletCNN(width=4, max_epochs=2, learning_rate=0.05, positive_pool=0).fit(X, y)
+    t, classes = model._tensor(X), _class_members(y)
+    dist = cosine_distances(model._embed(t, autocast=True))  # what mining sees
+    farthest = []
+    for pool in (0, 1):
+        model.positive_pool = pool
+        rows = model._mine(t, y, classes, np.random.default_rng(0), 1)
+        assert len(rows) == len(y) and (y[rows[:, 0]] == y[rows[:, 1]]).all()
+        farthest.append([dist[a, p] == max(dist[a, q] for q in classes[y[a]][0] if q != a)
+                         for a, p, _ in rows])
+    assert all(farthest[0]) and not all(farthest[1])
+    model.positive_pool = 0
+    assert TripletCNN.load(model.save(tmp_path / "cnn.safetensors")).positive_pool == 0
+    with pytest.raises(UserError, match="positive_pool"):
+        TripletCNN(positive_pool=-1).fit(X, y)
 
 
 def test_bad_checkpoint_is_a_user_error(tmp_path) -> None:
