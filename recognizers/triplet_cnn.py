@@ -304,7 +304,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
                   ) -> int:
         """The positive among `same` (the anchor's class): random, or the farthest of
         `positive_pool` random ones (0: of all) under the anchor's distances `dist`."""
-        if self.positive_pool == 1:
+        if self.positive_pool == 1:  # the paper's draw: runs before the pool keep their bits
             return int(rng.choice(same))
         if 0 < self.positive_pool < len(same):
             same = rng.choice(same, self.positive_pool, replace=False)
