@@ -83,6 +83,11 @@ class TeachASignConfig:
 
     episodes: int = setting(3, "teach → recognise → perform episodes on the robot",
                             "robot", NON_NEGATIVE)
+    episode_bound: bool = setting(False, "also score the episodes with, for each person, "
+                                  "the embedder trained on the pseudo-signs and every "
+                                  "paper-sign take by the others: what knowing the signs "
+                                  "gives (synthetic; one strict-unseen training each)",
+                                  "robot")
     robot: str = setting("rasa", "the robot that imitates", "robot", registry="robot")
     engine: str = setting("mujoco", "physics backend", "robot", registry="engine")
 
@@ -105,7 +110,8 @@ PAPER = {"performers": 12, "repeats": 3, "folds": 16, "rounds": 1000, "eval_repe
          "embedder.stop_patience": 10, "embedder.margin": 0.2,
          "embedder.negative_pool": 8}
 #: fields a run on the Auslan recordings does not read
-SYNTHETIC_ONLY = ("performers", "vocabulary", "folds", "strict_folds", "performer_folds")
+SYNTHETIC_ONLY = ("performers", "vocabulary", "folds", "strict_folds", "performer_folds",
+                  "episode_bound")
 # the real glove across days: quick's budget with the width 95 real classes need and one
 # drifted copy of each training demonstration (cross-session 4-way 0.97, 16-way 0.92);
 # without the rates of change, which double an epoch's cost and add 0.4 points on Auslan

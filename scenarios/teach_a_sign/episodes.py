@@ -12,7 +12,10 @@ performs each (frames, hand position and orientation error); the first is also p
 another registered engine and the two engines' joint trajectories compared (parity).
 The libraries normalise their one-shot scores against a cohort of what the network
 trained on (`recognizers.score_norm`), as the ones `hri teach` starts do; the same lessons
-cut on plain distances are scored beside them (`episodes.plain.*`).
+cut on plain distances are scored beside them (`episodes.plain.*`). Beside the rates at the
+run's threshold, `episodes.best_cut.recognised` says how many taught queries the best
+threshold of all would recognise at 90 % of the untaught rejected: whether the embedding
+or the threshold holds the episodes back.
 """
 
 from __future__ import annotations
@@ -31,6 +34,10 @@ from scenarios.teach_a_sign.lfd import Embedder, perform, teach
 from scenarios.teach_a_sign.library import Example, SignLibrary
 from scenarios.teach_a_sign.protocol import Fold
 from scenarios.teach_a_sign.unseen import OpenSet, cohort_open_set, open_set_threshold
+
+#: the share of untaught queries `episodes.best_cut.recognised` rejects: the rejection
+#: the episodes are judged at
+BEST_CUT_REJECTED = 0.9
 
 
 def _track(demos: Demos, i: int) -> HandTrack:
@@ -52,8 +59,8 @@ def _shown_by(demos: Demos, name: str, skip: str | None) -> list[int]:
     return list(firsts.values())
 
 
-def _lessons(demos: Demos, count: int, first: list[str], seed: int
-             ) -> list[tuple[str, dict[str, int], list[str]]]:
+def draw_lessons(demos: Demos, count: int, first: list[str], seed: int
+                 ) -> list[tuple[str, dict[str, int], list[str]]]:
     """Per teacher (each person in turn): the signs they teach (sign → their
     demonstration) and the signs left untaught; the first teacher starts with `first`."""
     rng = np.random.default_rng(seed)
@@ -81,8 +88,8 @@ def _queries(library: SignLibrary, embeddings: np.ndarray, demos: Demos, who: st
         match = library.recognize(embeddings[i])
         rows.append({"taught": name, "by": who if not name.startswith("(") else "",
                      "teacher": who, "shown_by": str(demos.groups[i]),
-                     "recognised": match.sign, "distance": round(match.distance, 4),
-                     "score": round(match.score, 4),
+                     "recognised": match.sign, "nearest": match.nearest,
+                     "distance": round(match.distance, 4), "score": round(match.score, 4),
                      "runner_up": match.runner_up or ""})
     return rows
 
@@ -101,7 +108,7 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
     them, as `hri teach`'s do, and `episodes.plain.*` are the same lessons cut on plain
     distances beside them."""
     first = [fold.name] if fold is not None and fold.name in demos.classes else []
-    lessons = _lessons(demos, config.episodes, first, config.seed)
+    lessons = draw_lessons(demos, config.episodes, first, config.seed)
     if calibration is None:
         calibration = demos.subset(np.isin(np.arange(len(demos)), fold.val)
                                    ) if fold is not None else demos
@@ -134,7 +141,7 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
             rows += _queries(library, embeddings, demos, who, taught, never)
     _record(rows, imitation, pos_errors, rot_errors, result, events)
     if open_set is not plain:
-        known, unknown = _rates(_recognised_only(lessons, plain, embeddings, demos))
+        known, unknown = rates(recognised_only(lessons, plain, embeddings, demos))
         result.metrics["episodes.plain.recognised"] = known
         result.metrics["episodes.plain.unknown_rejected"] = unknown
 
@@ -150,8 +157,8 @@ def _example(demos: Demos, embeddings: np.ndarray, name: str, i: int) -> Example
                    f"demo {i}")
 
 
-def _recognised_only(lessons: list, open_set: OpenSet, embeddings: np.ndarray,
-                     demos: Demos) -> list[dict]:
+def recognised_only(lessons: list, open_set: OpenSet, embeddings: np.ndarray,
+                    demos: Demos) -> list[dict]:
     """Every lesson's query rows with `open_set`, without the robot."""
     rows = []
     for who, taught, never in lessons:
@@ -162,7 +169,22 @@ def _recognised_only(lessons: list, open_set: OpenSet, embeddings: np.ndarray,
     return rows
 
 
-def _rates(rows: list[dict]) -> tuple[float, float]:
+def recognised_at_rejection(rows: list[dict], rejected: float = BEST_CUT_REJECTED) -> float:
+    """Share of the taught queries whose nearest sign is theirs and whose score lies under
+    the cut that leaves `rejected` of the untaught queries out: the most any one threshold
+    could recognise at that rejection. A run's calibrated threshold, chosen without the
+    test signs, can only do as well or worse, so the gap between the two is the
+    threshold's and this figure is the embedding's (NaN: no taught or untaught query)."""
+    taught = [r for r in rows if not r["taught"].startswith("(")]
+    untaught = np.sort([r["score"] for r in rows if r["taught"].startswith("(")])
+    if not taught or not len(untaught):
+        return float("nan")
+    through = len(untaught) - int(np.ceil(rejected * len(untaught) - 1e-9))  # 1 − 0.9 ≠ 0.1
+    cut = untaught[through] if through < len(untaught) else np.inf
+    return float(np.mean([r["nearest"] == r["taught"] and r["score"] < cut for r in taught]))
+
+
+def rates(rows: list[dict]) -> tuple[float, float]:
     """Share of taught queries recognised, of untaught ones rejected (NaN: none asked)."""
     known = [r["recognised"] == r["taught"] for r in rows if not r["taught"].startswith("(")]
     unknown = [r["recognised"] == "unknown" for r in rows if r["taught"].startswith("(")]
@@ -175,10 +197,11 @@ def _record(rows: list[dict], imitation: list[dict], pos_errors: list, rot_error
     result.tables["episodes"] = rows
     result.tables["imitation"] = imitation  # per taught sign, as the robot performed it
     events.table("episodes", rows)
-    known, unknown = _rates(rows)
+    known, unknown = rates(rows)
     result.metrics["episodes.recognised"] = 0.0 if np.isnan(known) else known
     if not np.isnan(unknown):
         result.metrics["episodes.unknown_rejected"] = unknown
+        result.metrics["episodes.best_cut.recognised"] = recognised_at_rejection(rows)
     result.metrics["imitation.hand_position_error_m"] = float(np.mean(np.concatenate(
         pos_errors))) if pos_errors else 0.0
     result.metrics["imitation.hand_orientation_error_deg"] = float(np.mean(np.concatenate(

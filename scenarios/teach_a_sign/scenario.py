@@ -20,10 +20,11 @@ from recognizers.state_image import state_image_rgb
 from scenarios.events import Events, Figure
 from scenarios.result import Result
 from scenarios.spec import Scenario
+from scenarios.teach_a_sign.bound import bound_jobs, people, score_bound
 from scenarios.teach_a_sign.config import ALIASES, PRESET_HELP, PRESETS, TeachASignConfig
 from scenarios.teach_a_sign.data import Demos, auslan_demos, synthetic_demos
 from scenarios.teach_a_sign.embedder import keep_run_embedder
-from scenarios.teach_a_sign.episodes import run_episodes
+from scenarios.teach_a_sign.episodes import draw_lessons, run_episodes
 from scenarios.teach_a_sign.protocol import (
     NWAYS,
     ProtocolResult,
@@ -110,11 +111,18 @@ def run(config: TeachASignConfig, events: Events,
             vocabulary = vocabulary_split(c.vocabulary, c.performers, c.vocabulary_repeats,
                                           c.seed, c.validation_fraction, c.bad_rate,
                                           c.variability, velocity=c.velocity)
+        bound = vocabulary is not None and c.episode_bound and c.episodes > 0
         total = (sum(len(v) for v in plan.values()) + (vocabulary is not None)
-                 + max(c.episodes, 0))
+                 + bound * len(people(demos)) + max(c.episodes, 0))
         result = Result("teach-a-sign", c)
         protocol = _run_protocols(c, prototype, demos, plan, baselines, nways, total,
                                   result, events, executor, vocabulary)
+        if bound:  # the rival that knew the signs (`bound`), once the protocols are done
+            bound_models = map_jobs(executor, train_fold,
+                                    bound_jobs(vocabulary, demos, prototype), events,
+                                    labels=[f"bound without {p}" for p in people(demos)],
+                                    progress_offset=total - c.episodes - len(people(demos)),
+                                    progress_total=total)
     first = plan["loco"][0] if plan["loco"] else None
     model = protocol.models.get(f"loco:{first.name}") if first else None
     if model is not None and hasattr(model, "to_bytes"):
@@ -139,6 +147,9 @@ def run(config: TeachASignConfig, events: Events,
     if c.episodes > 0 and model is not None:
         events.progress(total - c.episodes, total, "teach → recognise → perform")
         run_episodes(c, demos, model, first, result, events, calibration, cohort)
+        if bound:
+            score_bound(bound_models, vocabulary, demos,
+                        draw_lessons(demos, c.episodes, [], c.seed), c.seed, result)
     events.progress(total, total, "done")
     return result
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from scenarios.teach_a_sign.data import Demos
-from scenarios.teach_a_sign.episodes import _lessons, _queries
+from scenarios.teach_a_sign.episodes import _queries, draw_lessons, recognised_at_rejection
 from scenarios.teach_a_sign.library import Example, SignLibrary
 
 
@@ -22,7 +22,7 @@ def _demos() -> Demos:
 
 def test_every_person_teaches_their_own_demonstrations_and_the_first_starts_as_told() -> None:
     demos = _demos()
-    lessons = _lessons(demos, 2, ["C"], seed=0)
+    lessons = draw_lessons(demos, 2, ["C"], seed=0)
     assert [who for who, _, _ in lessons] == ["P1", "P2", "P3"]
     assert next(iter(lessons[0][1])) == "C"
     for who, taught, never in lessons:
@@ -31,7 +31,7 @@ def test_every_person_teaches_their_own_demonstrations_and_the_first_starts_as_t
             assert demos.groups[i] == who and demos.labels[i] == name
             assert i == np.flatnonzero((demos.labels == name) & (demos.groups == who))[0]
     assert "D" not in lessons[2][1]  # P3 cannot teach a sign they never showed well
-    assert _lessons(demos, 2, ["C"], seed=0) == lessons  # deterministic from the seed
+    assert draw_lessons(demos, 2, ["C"], seed=0) == lessons  # deterministic from the seed
 
 
 def test_queries_show_taught_signs_by_others_and_untaught_ones_by_everybody() -> None:
@@ -52,3 +52,18 @@ def test_queries_show_taught_signs_by_others_and_untaught_ones_by_everybody() ->
     # C by all three, D by the two who showed it; all far from A and B → unknown
     assert len(unknown) == 5 and all(r["recognised"] == "unknown" for r in unknown)
     assert {r["teacher"] for r in rows} == {"P1"}
+
+
+def _row(taught: str, nearest: str, score: float) -> dict:
+    return {"taught": taught, "nearest": nearest, "score": score}
+
+
+def test_the_best_cut_recognises_what_scores_under_the_untaught_share_it_rejects() -> None:
+    # 10 untaught queries scored 1..10: rejecting 90 % cuts at the second lowest (2)
+    untaught = [_row("(never taught: X)", "A", float(k)) for k in range(1, 11)]
+    taught = [_row("A", "A", 0.5), _row("A", "A", 1.5), _row("A", "A", 2.5),
+              _row("B", "A", 0.1)]  # the last is nearest to the wrong sign: never counted
+    assert recognised_at_rejection(taught + untaught) == 0.5
+    # rejecting less lets more through: 50 % cuts at 6, all three right ones pass
+    assert recognised_at_rejection(taught + untaught, rejected=0.5) == 0.75
+    assert np.isnan(recognised_at_rejection(taught))

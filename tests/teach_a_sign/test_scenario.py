@@ -118,6 +118,9 @@ def test_quick_preset_cnn_beats_both_baselines_and_robot_performs() -> None:
     # plain-distance rule on the same lessons is scored beside them
     assert np.isfinite(m["open_set.normalised_threshold"])
     assert 0.0 <= m["episodes.plain.recognised"] <= 1.0
+    # what the best threshold of all recognises at 90 % of the untaught rejected
+    assert 0.0 <= m["episodes.best_cut.recognised"] <= 1.0
+    assert all(row["nearest"] != "unknown" for row in result.tables["episodes"])
     assert all("score" in row for row in result.tables["episodes"])
     assert "cnn_strict_unseen" in result.models
     assert m["imitation.hand_position_error_m"] < 0.03
