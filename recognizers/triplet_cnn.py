@@ -274,10 +274,11 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
 
     def _mine(self, t: torch.Tensor, y: np.ndarray, classes: dict, rng: np.random.Generator,
               repeats: int) -> np.ndarray:
-        """(anchor, positive, negative) index rows: the farthest positive and the nearest
-        negative among their candidates (`positive_pool`, `negative_pool`).
+        """(anchor, positive, negative) index rows: the positive a random take of the
+        anchor's class (`positive_pool` 1, the paper) or the farthest of its candidates,
+        the negative the nearest of its candidates (`negative_pool`).
 
-        Why a far positive: one sign taught by one person must be recognised when others
+        Why a far positive can help: one sign taught by one person must be recognised when others
         show it, so what the embedding must pull together is a sign's most different
         takes (another person's signing space, glove); a random positive is mostly one
         that is already close. On hundreds of pseudo-signs it does (True/False across
