@@ -58,8 +58,7 @@ def score_bound(models: list[Any], vocabulary: Vocabulary, demos: Demos, lessons
         open_set = cohort_open_set(model, cohort, pseudo.images[val], pseudo.labels[val],
                                    pseudo.groups[val], seed)
         embeddings = np.asarray(model.transform(demos.images))
-        rows += [r for r in recognised_only(lessons, open_set, embeddings, demos)
-                 if r["shown_by"] == who]
+        rows += recognised_only(lessons, open_set, embeddings, demos, shown_by=who)
     known, unknown = rates(rows)
     result.metrics["episodes.bound.recognised"] = known
     result.metrics["episodes.bound.unknown_rejected"] = unknown

@@ -78,11 +78,15 @@ def draw_lessons(demos: Demos, count: int, first: list[str], seed: int
 
 
 def _queries(library: SignLibrary, embeddings: np.ndarray, demos: Demos, who: str,
-             taught: dict[str, int], never: list[str]) -> list[dict]:
-    """Rows: each taught sign shown by everybody else, each untaught one by everybody."""
+             taught: dict[str, int], never: list[str], shown_by: str | None = None
+             ) -> list[dict]:
+    """Rows: each taught sign shown by everybody else, each untaught one by everybody
+    (only the demonstrations by `shown_by`, when given)."""
     asked = [(name, i) for name in taught for i in _shown_by(demos, name, who)]
     asked += [(f"(never taught: {name})", i) for name in never
               for i in _shown_by(demos, name, None)]
+    if shown_by is not None:
+        asked = [(name, i) for name, i in asked if demos.groups[i] == shown_by]
     rows = []
     for name, i in asked:
         match = library.recognize(embeddings[i])
@@ -158,14 +162,15 @@ def _example(demos: Demos, embeddings: np.ndarray, name: str, i: int) -> Example
 
 
 def recognised_only(lessons: list, open_set: OpenSet, embeddings: np.ndarray,
-                    demos: Demos) -> list[dict]:
-    """Every lesson's query rows with `open_set`, without the robot."""
+                    demos: Demos, shown_by: str | None = None) -> list[dict]:
+    """Every lesson's query rows with `open_set`, without the robot (only the queries
+    `shown_by` one person, when given)."""
     rows = []
     for who, taught, never in lessons:
         with _library(open_set, embeddings.shape[1]) as library:
             for name, i in taught.items():
                 library.teach(name, _example(demos, embeddings, name, i))
-            rows += _queries(library, embeddings, demos, who, taught, never)
+            rows += _queries(library, embeddings, demos, who, taught, never, shown_by)
     return rows
 
 

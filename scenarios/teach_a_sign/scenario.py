@@ -112,16 +112,17 @@ def run(config: TeachASignConfig, events: Events,
                                           c.seed, c.validation_fraction, c.bad_rate,
                                           c.variability, velocity=c.velocity)
         bound = vocabulary is not None and c.episode_bound and c.episodes > 0
+        persons = people(demos) if bound else []  # one bound network each
         total = (sum(len(v) for v in plan.values()) + (vocabulary is not None)
-                 + bound * len(people(demos)) + max(c.episodes, 0))
+                 + len(persons) + max(c.episodes, 0))
         result = Result("teach-a-sign", c)
         protocol = _run_protocols(c, prototype, demos, plan, baselines, nways, total,
                                   result, events, executor, vocabulary)
         if bound:  # the rival that knew the signs (`bound`), once the protocols are done
             bound_models = map_jobs(executor, train_fold,
                                     bound_jobs(vocabulary, demos, prototype), events,
-                                    labels=[f"bound without {p}" for p in people(demos)],
-                                    progress_offset=total - c.episodes - len(people(demos)),
+                                    labels=[f"bound without {p}" for p in persons],
+                                    progress_offset=total - c.episodes - len(persons),
                                     progress_total=total)
     first = plan["loco"][0] if plan["loco"] else None
     model = protocol.models.get(f"loco:{first.name}") if first else None
