@@ -20,7 +20,12 @@ import numpy as np
 
 from scenarios.result import Result
 from scenarios.teach_a_sign.data import Demos
-from scenarios.teach_a_sign.episodes import rates, recognised_at_rejection, recognised_only
+from scenarios.teach_a_sign.episodes import (
+    rates,
+    recognised_at_rejection,
+    recognised_only,
+    record_rates,
+)
 from scenarios.teach_a_sign.unseen import Vocabulary, cohort_open_set
 
 
@@ -59,8 +64,6 @@ def score_bound(models: list[Any], vocabulary: Vocabulary, demos: Demos, lessons
                                    pseudo.groups[val], seed)
         embeddings = np.asarray(model.transform(demos.images))
         rows += recognised_only(lessons, open_set, embeddings, demos, shown_by=who)
-    known, unknown = rates(rows)
-    result.metrics["episodes.bound.recognised"] = known
-    result.metrics["episodes.bound.unknown_rejected"] = unknown
+    record_rates(result, "episodes.bound", *rates(rows))
     result.metrics["episodes.bound.best_cut.recognised"] = recognised_at_rejection(rows)
     result.tables["episodes_bound"] = rows

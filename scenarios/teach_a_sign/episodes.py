@@ -145,9 +145,8 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
             rows += _queries(library, embeddings, demos, who, taught, never)
     _record(rows, imitation, pos_errors, rot_errors, result, events)
     if open_set is not plain:
-        known, unknown = rates(recognised_only(lessons, plain, embeddings, demos))
-        result.metrics["episodes.plain.recognised"] = known
-        result.metrics["episodes.plain.unknown_rejected"] = unknown
+        record_rates(result, "episodes.plain",
+                  *rates(recognised_only(lessons, plain, embeddings, demos)))
 
 
 def _library(open_set: OpenSet, dim: int) -> SignLibrary:
@@ -197,15 +196,23 @@ def rates(rows: list[dict]) -> tuple[float, float]:
             float(np.mean(unknown)) if unknown else float("nan"))
 
 
+def record_rates(result: Result, prefix: str, known: float, unknown: float) -> None:
+    """`<prefix>.recognised` / `.unknown_rejected`, each only when its queries were asked."""
+    for name, rate in (("recognised", known), ("unknown_rejected", unknown)):
+        if not np.isnan(rate):
+            result.metrics[f"{prefix}.{name}"] = rate
+
+
 def _record(rows: list[dict], imitation: list[dict], pos_errors: list, rot_errors: list,
             result: Result, events: Events) -> None:
     result.tables["episodes"] = rows
     result.tables["imitation"] = imitation  # per taught sign, as the robot performed it
     events.table("episodes", rows)
     known, unknown = rates(rows)
-    result.metrics["episodes.recognised"] = 0.0 if np.isnan(known) else known
-    if not np.isnan(unknown):
-        result.metrics["episodes.unknown_rejected"] = unknown
+    if np.isnan(known):  # e.g. one Auslan session: nobody else shows the taught signs
+        events.log("episodes: no taught sign shown by another person or session")
+    record_rates(result, "episodes", known, unknown)
+    if not np.isnan(known + unknown):
         result.metrics["episodes.best_cut.recognised"] = recognised_at_rejection(rows)
     result.metrics["imitation.hand_position_error_m"] = float(np.mean(np.concatenate(
         pos_errors))) if pos_errors else 0.0

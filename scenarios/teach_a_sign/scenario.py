@@ -61,6 +61,12 @@ def load_demos(c: TeachASignConfig) -> Demos:
     return demos.with_velocity() if c.velocity else demos
 
 
+def _sessions(demos: Demos) -> str:
+    days = sorted(set(demos.groups.tolist()))
+    return f" from {len(days)} sessions ({', '.join(days)})" if len(days) > 1 else (
+        f" from one session ({days[0]}): no cross-session rounds, they need two")
+
+
 def _plan(c: TeachASignConfig, demos: Demos) -> dict[str, list]:
     classes = demos.classes
     rng = np.random.default_rng(c.seed)
@@ -69,8 +75,10 @@ def _plan(c: TeachASignConfig, demos: Demos) -> dict[str, list]:
         k = max(c.auslan_folds, 2)
         groups = [sorted(order[i::k]) for i in range(k)]
         loco = class_folds(demos, groups, c.validation_fraction, c.seed, strict=True)
-        for fold in loco:  # taught on one day, recognised on another
-            fold.extra["cross_session"] = session_pairs(demos, fold.test)
+        for fold in loco:  # taught on one day, recognised on another (with two days)
+            pairs = session_pairs(demos, fold.test)
+            if pairs:
+                fold.extra["cross_session"] = pairs
         return {"loco": loco, "strict": [], "performer": []}
     loco = class_folds(demos, [[x] for x in spread_pick(classes, c.folds)],
                        c.validation_fraction, c.seed, strict=False)
@@ -99,7 +107,8 @@ def run(config: TeachASignConfig, events: Events,
     with (execution or Execution()).make() as executor:
         executor.prestart((train_fold.__module__, type(prototype).__module__))
         demos = load_demos(c)
-        events.log(f"{len(demos)} demonstrations of {len(demos.classes)} signs")
+        events.log(f"{len(demos)} demonstrations of {len(demos.classes)} signs"
+                   + (_sessions(demos) if c.dataset == "auslan" else ""))
         events.check_cancelled()
         baselines = baseline_distances(
             demos, [b for b in c.baselines if b != c.embedder.name], c.dtw_step)

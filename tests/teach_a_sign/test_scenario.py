@@ -147,6 +147,28 @@ def test_auslan_runs_the_same_protocol(data_dir) -> None:
     assert "strict_unseen.cnn.4way" not in result.metrics  # pseudo-signs are synthetic
 
 
+@pytest.mark.slow
+@pytest.mark.data
+def test_one_auslan_session_runs_without_cross_session_rounds(data_dir, tmp_path) -> None:
+    """A folder with one day of recordings: leave-one-class-out runs, and what needs two
+    sessions (cross-session rounds, another session showing a taught sign) is left out
+    and said, not reported as 0 or NaN."""
+    (tmp_path / "auslan").mkdir()
+    (tmp_path / "auslan" / "tctodd2").symlink_to(data_dir / "auslan" / "tctodd2")
+    result, events = _run(None, dataset="auslan", data_dir=str(tmp_path), auslan_signs=12,
+                          auslan_folds=2, rounds=100, eval_repeats=1, width=4, max_epochs=5,
+                          learning_rate=0.05, episodes=2, dtw_step=4)
+    m = result.metrics
+    assert 0.25 < m["cnn.test.4way"] <= 1.0
+    assert not [k for k in m if k.startswith("cross_session.")]
+    assert "cross_session" not in result.tables
+    assert any("one session (tctodd2): no cross-session rounds" in line
+               for line in events.logs)
+    assert "episodes.recognised" not in m and "episodes.best_cut.recognised" not in m
+    assert 0.0 <= m["episodes.unknown_rejected"] <= 1.0  # the untaught signs are asked
+    assert all(np.isfinite(v) for v in m.values())
+
+
 def test_embedder_and_its_parameters_are_chosen_by_name() -> None:
     scenario = scenarios.get("teach-a-sign")
     config = scenario.make_config("quick", overrides={"embedder.batch_size": "64"})
