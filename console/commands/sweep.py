@@ -3,8 +3,9 @@
 The grid's product runs as independent cells on an executor (`local` process pool by
 default, `dask` for a cluster, `serial` in this process); each cell gets its own run
 directory under `DIR/runs/`, and `DIR` holds the manifest (`sweep.json`) and the summary
-(`summary.csv`, `summary.json`). Running the same command again runs only the cells that
-are missing or failed. Extra `--field VALUE` flags set the base config, as in `hri run`.
+(`summary.csv`, `summary.json`; per cell `cells.csv`). Running the same command again
+runs only the cells that are missing or failed. Extra `--field VALUE` flags set the base
+config, as in `hri run`.
 """
 
 from __future__ import annotations

@@ -2,7 +2,9 @@
 
 Written as `summary.csv` (flat: `<metric>.mean`, `<metric>.sd` columns) and
 `summary.json` (the same rows, plus the grid keys and the metric names). The SD is the
-sample SD (ddof = 1); with one seed it is empty (JSON null), not zero.
+sample SD (ddof = 1); with one seed it is empty (JSON null), not zero. Beside them
+`cells.csv` holds what the means are taken over: one row per cell (its grid values with
+the seed, status, run directory and every metric), so a figure can be judged per seed.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from typing import Any
 
 from console.sweeps.grid import SEED, format_value
 
-CSV_NAME, JSON_NAME = "summary.csv", "summary.json"
+CSV_NAME, JSON_NAME, CELLS_NAME = "summary.csv", "summary.json", "cells.csv"
 
 
 def summarize(manifest: dict[str, Any]) -> dict[str, Any]:
@@ -56,20 +58,35 @@ def _mean_sd(values: list[float]) -> tuple[float | None, float | None]:
     return mean, math.sqrt(sum((v - mean) ** 2 for v in finite) / (len(finite) - 1))
 
 
+def cell_rows(manifest: dict[str, Any]) -> list[dict[str, Any]]:
+    """One row per cell, in the manifest's order: grid values (the seed too), status, run
+    directory and every metric the cell recorded (empty while it has none)."""
+    return [{**{k: format_value(v) for k, v in cell["values"].items()},
+             "status": cell["status"], "run_dir": cell.get("run_dir") or "",
+             **cell.get("metrics", {})} for cell in manifest["cells"]]
+
+
 def write_summary(path: str | Path, manifest: dict[str, Any]) -> dict[str, Any]:
-    """Write `summary.csv` and `summary.json` into the sweep directory; return the summary."""
+    """Write `summary.csv`, `summary.json` and `cells.csv` into the sweep directory;
+    return the summary."""
     path = Path(path)
     summary = summarize(manifest)
-    rows = summary["rows"]
+    tmp_json = path / f".{JSON_NAME}.tmp"
+    tmp_json.write_text(json.dumps(summary, indent=2))
+    _write_csv(path / CSV_NAME, summary["rows"])
+    _write_csv(path / CELLS_NAME, cell_rows(manifest))
+    os.replace(tmp_json, path / JSON_NAME)
+    return summary
+
+
+def _write_csv(path: Path, rows: list[dict[str, Any]]) -> None:
+    """Every key of any row a column, in first-seen order; replaced atomically."""
     fields: list[str] = []
     for row in rows:
         fields.extend(k for k in row if k not in fields)
-    tmp_csv, tmp_json = path / f".{CSV_NAME}.tmp", path / f".{JSON_NAME}.tmp"
-    with tmp_csv.open("w", newline="") as fh:
+    tmp = path.with_name(f".{path.name}.tmp")
+    with tmp.open("w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=fields)
         writer.writeheader()
         writer.writerows(rows)
-    tmp_json.write_text(json.dumps(summary, indent=2))
-    os.replace(tmp_csv, path / CSV_NAME)
-    os.replace(tmp_json, path / JSON_NAME)
-    return summary
+    os.replace(tmp, path)

@@ -1,5 +1,5 @@
 """The sweep directory: `sweep.json` (the manifest), `runs/` (one run directory per cell),
-`summary.csv` and `summary.json`.
+`summary.csv`, `summary.json` and `cells.csv`.
 
 The manifest is what makes a sweep resumable: it records every cell's config id, status,
 attempts, worker and run directory, and is replaced atomically after every change, so a

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 import signal
@@ -54,6 +55,15 @@ def test_local_sweep_summary_has_every_cell(local_sweep):
     csv_lines = (local_sweep / "summary.csv").read_text().strip().splitlines()
     assert len(csv_lines) == 3 and "parity.uhand.max_diff_deg.mean" in csv_lines[0]
     cells = manifest(local_sweep)["cells"]
+    # what the means are taken over: every cell, its seed and its own figures
+    with (local_sweep / "cells.csv").open() as fh:
+        per_cell = list(csv.DictReader(fh))
+    assert [(r["width"], r["seed"], r["status"], r["run_dir"]) for r in per_cell] == [
+        (str(c["values"]["width"]), str(c["values"]["seed"]), "ok", c["run_dir"])
+        for c in cells]
+    for row, cell in zip(per_cell, cells, strict=True):
+        assert float(row["parity.uhand.max_diff_deg"]) == pytest.approx(
+            cell["metrics"]["parity.uhand.max_diff_deg"], rel=1e-12)
     assert manifest(local_sweep)["status"] == "complete" and len(cells) == 4
     for cell in cells:
         results = json.loads((local_sweep / cell["run_dir"] / "results.json").read_text())
