@@ -102,4 +102,8 @@ def load_auslan(data_dir: str | Path, sessions: tuple[str, ...] | None = None,
             if signs and name not in signs:
                 continue
             out.append(read_tsd(file, name, folder.name, int(match["rep"])))
+    if not out:
+        asked = " of the signs asked" if signs else ""
+        raise UserError(f"no Auslan recordings (<sign>-<k>.tsd){asked} in "
+                        f"{', '.join(str(p) for p in folders)}")
     return out

@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from common.errors import UserError
 from common.settings import data_dir
 from executors import Execution, Executor, map_jobs
 from recognizers.state_image import state_image_rgb
@@ -73,6 +74,10 @@ def _plan(c: TeachASignConfig, demos: Demos) -> dict[str, list]:
     if c.dataset == "auslan":
         order = list(rng.permutation(classes))
         k = max(c.auslan_folds, 2)
+        if len(classes) < 2 * k:  # a fold's rounds need two unseen signs, its net others
+            raise UserError(f"Auslan: {len(classes)} sign(s); {k} class-disjoint folds need "
+                            f"at least {2 * k} (two unseen signs a fold); lower "
+                            f"auslan_folds or give more signs")
         groups = [sorted(order[i::k]) for i in range(k)]
         loco = class_folds(demos, groups, c.validation_fraction, c.seed, strict=True)
         for fold in loco:  # taught on one day, recognised on another (with two days)

@@ -5,8 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import scenarios
 from common.errors import UserError
 from recognizers.hand_track import track_from_auslan
+from scenarios.events import Recorder
 from scenarios.teach_a_sign.data import auslan_demos
 from sensors.auslan import load_auslan, read_tsd
 
@@ -44,3 +46,35 @@ def test_malformed_tsd_names_file_and_line(tmp_path) -> None:
         read_tsd(path)
     with pytest.raises(UserError, match="no Auslan session folders"):
         load_auslan(tmp_path)
+
+
+def _write_session(folder, signs: tuple[str, ...], takes: int = 2) -> None:
+    """A session of random glove frames (22 numbers a line), `takes` files a sign."""
+    rng = np.random.default_rng(0)
+    folder.mkdir(parents=True)
+    for sign in signs:
+        for k in range(1, takes + 1):
+            lines = ["\t".join(f"{v:.4f}" for v in row) for row in rng.random((30, 22))]
+            (folder / f"{sign}-{k}.tsd").write_text("\n".join(lines) + "\n")
+
+
+def test_a_session_folder_without_recordings_is_named(tmp_path) -> None:
+    (tmp_path / "auslan" / "tctodd1").mkdir(parents=True)
+    (tmp_path / "auslan" / "tctodd1" / "README").write_text("nothing here")
+    with pytest.raises(UserError, match=r"no Auslan recordings \(<sign>-<k>.tsd\) in .*tctodd1"):
+        load_auslan(tmp_path)
+    _write_session(tmp_path / "auslan" / "tctodd2", ("cold",))
+    with pytest.raises(UserError, match="of the signs asked"):
+        load_auslan(tmp_path, signs=("hot",))
+
+
+def test_too_few_signs_for_the_class_disjoint_folds_is_refused(tmp_path) -> None:
+    """Every fold needs two signs it never trained on for its rounds: three signs cannot
+    make two folds, four can."""
+    _write_session(tmp_path / "auslan" / "tctodd1", ("cold", "hot", "wet"))
+    scenario = scenarios.get("teach-a-sign")
+    config = scenario.make_config(None, overrides={
+        "dataset": "auslan", "data_dir": str(tmp_path), "auslan_folds": "2"})
+    with pytest.raises(UserError, match=r"Auslan: 3 sign\(s\); 2 class-disjoint folds need "
+                                        r"at least 4"):
+        scenario.execute(config, Recorder())
