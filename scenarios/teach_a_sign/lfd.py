@@ -43,6 +43,10 @@ def demonstration_from_file(path: str | Path, seconds: float = 5.0) -> HandTrack
     """A BVH file — or a live glove address (`live:glove://127.0.0.1:7001`, listened to
     for `seconds`) — as one demonstration: the longest good segment if the recording
     holds a session with rests, else the whole recording."""
+    if str(path).lower().endswith(".tsd"):  # read as BVH it fails on its first number
+        raise UserError(f"{path}: an Auslan recording; teach and recognize read BVH files "
+                        "and live gloves (Auslan sessions: hri run teach-a-sign --dataset "
+                        "auslan --data-dir DIR)")
     track = track_from_bvh(glove_motion(str(path), seconds=seconds))
     segments = segment(track)
     good = [s for s, r in zip(segments, bad_reasons(track, segments), strict=True) if not r]

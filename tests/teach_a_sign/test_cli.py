@@ -69,6 +69,10 @@ def test_user_mistakes_exit_2(glove, library, tmp_path, capsys) -> None:
     assert main(["teach", "--name", "x", "--demo", str(bad), "--library",
                  str(tmp_path / "l.db")]) == 2
     assert "bad.bvh" in capsys.readouterr().err
+    auslan = tmp_path / "cold-1.tsd"
+    auslan.write_text("\t".join(["0.1"] * 22) + "\n")
+    assert main(["recognize", "--demo", str(auslan), "--library", library]) == 2
+    assert "cold-1.tsd: an Auslan recording" in capsys.readouterr().err
     assert main(["recognize", "--demo", str(_demo(glove, "P01", "Hi")), "--library",
                  str(tmp_path / "none.db")]) == 2
     assert main(["perform", "--sign", "Nope", "--library", library,
