@@ -146,7 +146,7 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
     _record(rows, imitation, pos_errors, rot_errors, result, events)
     if open_set is not plain:
         record_rates(result, "episodes.plain",
-                  *rates(recognised_only(lessons, plain, embeddings, demos)))
+                     *rates(recognised_only(lessons, plain, embeddings, demos)))
 
 
 def _library(open_set: OpenSet, dim: int) -> SignLibrary:
