@@ -25,7 +25,7 @@ from scenarios.teach_a_sign.bound import bound_jobs, people, score_bound
 from scenarios.teach_a_sign.config import ALIASES, PRESET_HELP, PRESETS, TeachASignConfig
 from scenarios.teach_a_sign.data import Demos, auslan_demos, synthetic_demos
 from scenarios.teach_a_sign.embedder import keep_run_embedder
-from scenarios.teach_a_sign.episodes import draw_lessons, run_episodes
+from scenarios.teach_a_sign.episodes import run_episodes
 from scenarios.teach_a_sign.protocol import (
     NWAYS,
     ProtocolResult,
@@ -115,9 +115,9 @@ def run(config: TeachASignConfig, events: Events,
         events.log(f"{len(demos)} demonstrations of {len(demos.classes)} signs"
                    + (_sessions(demos) if c.dataset == "auslan" else ""))
         events.check_cancelled()
+        plan = _plan(c, demos)  # first: it refuses data too small for the folds
         baselines = baseline_distances(
             demos, [b for b in c.baselines if b != c.embedder.name], c.dtw_step)
-        plan = _plan(c, demos)
         nways = tuple(n for n in NWAYS if c.dataset == "auslan" or n <= len(demos.classes))
         vocabulary = None
         if c.dataset == "synthetic" and c.vocabulary > 0:
@@ -161,10 +161,9 @@ def run(config: TeachASignConfig, events: Events,
         result.frames[f"state_image_{k}_{demos.labels[k]}"] = state_image_rgb(demos.images[k])
     if c.episodes > 0 and model is not None:
         events.progress(total - c.episodes, total, "teach → recognise → perform")
-        run_episodes(c, demos, model, first, result, events, calibration, cohort)
-        if bound:
-            score_bound(bound_models, vocabulary, demos,
-                        draw_lessons(demos, c.episodes, [], c.seed), c.seed, result)
+        lessons = run_episodes(c, demos, model, first, result, events, calibration, cohort)
+        if bound:  # the very queries the episodes asked
+            score_bound(bound_models, vocabulary, demos, lessons, c.seed, result)
     events.progress(total, total, "done")
     return result
 
