@@ -1,10 +1,11 @@
 """`hri teach`, `hri recognize`, `hri perform` and `hri data glove` (teach-a-sign).
 
 The robot's memory is a sign library file (SQLite, `--library`, default `signs.db`). A new
-library takes its embedder from `--model` (a `cnn.safetensors` from a teach-a-sign run,
-with `--threshold` from that run's `open_set.threshold`) or, without one, trains the
-small default embedder on synthetic performers first (about two minutes on two free cores,
-once; deterministic for the seed and thread count).
+library takes its embedder from `--model` (a checkpoint from a teach-a-sign run's
+`models/`: the run's folder gives its threshold and which glove's files it reads — an
+Auslan run's reads `.tsd`) or, without one, trains the small default embedder on
+synthetic performers first (about two minutes on two free cores, once; deterministic for
+the seed and thread count).
 """
 
 from __future__ import annotations
@@ -18,12 +19,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("teach", help="teach the robot a sign from one glove demonstration")
     p.add_argument("--name", required=True, help="the sign's name")
     p.add_argument("--demo", required=True,
-                   help="BVH file, or a live glove address (live:glove://HOST:PORT)")
+                   help="BVH file, a live glove address (live:glove://HOST:PORT), or an "
+                        "Auslan .tsd for a library made from an Auslan run")
     p.add_argument("--seconds", type=float, default=5.0,
                    help="how long to listen to a live glove (default 5)")
     p.add_argument("--library", default="signs.db", help="sign library (default signs.db)")
-    p.add_argument("--model", help="embedder checkpoint (.safetensors) for a new library")
-    p.add_argument("--threshold", type=float, help="open-set threshold for --model")
+    p.add_argument("--model", help="a run's embedder checkpoint (runs/<run>/models/"
+                                   "*.safetensors) for a new library")
+    p.add_argument("--threshold", type=float,
+                   help="open-set threshold for --model (default: the one its run "
+                        "calibrated for it)")
     p.add_argument("--preset", default="quick",
                    help="teach-a-sign preset whose embedder a new library trains "
                         "(default quick)")
@@ -38,7 +43,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
     p = sub.add_parser("recognize", help="which taught sign is this demonstration?")
     p.add_argument("--demo", required=True,
-                   help="BVH file, or a live glove address (live:glove://HOST:PORT)")
+                   help="BVH file, a live glove address (live:glove://HOST:PORT), or an "
+                        "Auslan .tsd (the glove the library's embedder reads)")
     p.add_argument("--seconds", type=float, default=5.0,
                    help="how long to listen to a live glove (default 5)")
     p.add_argument("--library", default="signs.db")

@@ -1,8 +1,9 @@
 """`hri teach`, `hri recognize`, `hri perform` and `hri data glove` (teach-a-sign).
 
 The robot's memory is a sign library file (SQLite, `--library`, default `signs.db`). A new
-library takes its embedder from `--model` (a `cnn.safetensors` from a teach-a-sign run,
-with `--threshold` from that run's `open_set.threshold`) or, without one, trains the
+library takes its embedder from `--model` (a checkpoint in a teach-a-sign run's `models/`;
+the run gives its threshold, spec and glove: `scenarios.teach_a_sign.reading`) or,
+without one, trains the
 scenario's embedder spec (`--preset`, default `quick`; `--set embedder.width=16`...) on
 synthetic performers first, on the free cores (about two minutes on two, once).
 """
@@ -21,6 +22,8 @@ from common.errors import UserError
 from console.frames import save_png
 from robots import get_robot
 from scenarios.components import Component
+from scenarios.config import build_config
+from scenarios.teach_a_sign.config import TeachASignConfig
 from scenarios.teach_a_sign.data import write_glove_recordings
 from scenarios.teach_a_sign.embedder import library_embedder, load_checkpoint
 from scenarios.teach_a_sign.lfd import (
@@ -31,6 +34,7 @@ from scenarios.teach_a_sign.lfd import (
     teach,
 )
 from scenarios.teach_a_sign.library import SignLibrary
+from scenarios.teach_a_sign.reading import NEURON, GloveReading, library_reading, run_checkpoint
 from scenarios.teach_a_sign.scenario import SCENARIO
 from scenarios.teach_a_sign.unseen import OpenSet
 
@@ -60,11 +64,16 @@ def _library_model(library: SignLibrary, args: argparse.Namespace):
     if not hasattr(args, "model"):
         raise UserError(f"{library.path}: no signs taught yet (hri teach first)")
     if args.model:
-        if args.threshold is None:
-            raise UserError("--model needs --threshold (a run's open_set.threshold)")
-        spec = _embedder_spec(args)
+        run = run_checkpoint(args.model)
+        threshold = run.threshold if args.threshold is None else args.threshold
+        if threshold is None:
+            raise UserError(f"--model {args.model}: give --threshold (no run of this "
+                            "checkpoint calibrated one: a run's open_set.threshold is for "
+                            "the network its episodes used)")
+        spec = (build_config(TeachASignConfig, {"embedder": run.spec}, str(args.model)
+                             ).embedder if run.spec else _embedder_spec(args))
         return library_embedder(library, (load_checkpoint(args.model, spec.name),
-                                          OpenSet(args.threshold)), spec)
+                                          OpenSet(threshold)), spec, run.reading.record())
     spec = _embedder_spec(args)
     print(f"hri: new library: the {args.preset} preset's embedder ({spec.name}) from the "
           "cache, else trained (about two minutes on two free cores, once; a quick "
@@ -72,9 +81,18 @@ def _library_model(library: SignLibrary, args: argparse.Namespace):
     return library_embedder(library, spec=spec)
 
 
+def _reading(args: argparse.Namespace) -> GloveReading:
+    """How `--demo` is read: as the library's embedder reads files, or, for a new
+    library, as the one it will be given does."""
+    kept = library_reading(args.library)
+    if kept is not None:
+        return kept
+    return run_checkpoint(args.model).reading if getattr(args, "model", None) else NEURON
+
+
 def cmd_teach(args: argparse.Namespace) -> int:
     torch.set_num_threads(1)
-    track = demonstration_from_file(args.demo, args.seconds)
+    track = demonstration_from_file(args.demo, args.seconds, _reading(args))
     mode = "replace" if args.replace else "new" if args.new else "add"
     with SignLibrary(args.library) as library:
         model = _library_model(library, args)
@@ -94,7 +112,7 @@ def cmd_recognize(args: argparse.Namespace) -> int:
     torch.set_num_threads(1)
     if not Path(args.library).is_file():
         raise UserError(f"sign library {args.library!r} does not exist (hri teach first)")
-    track = demonstration_from_file(args.demo, args.seconds)
+    track = demonstration_from_file(args.demo, args.seconds, _reading(args))
     with SignLibrary(args.library) as library:
         match = recognize(library, _library_model(library, args), track)
     info = {"sign": match.sign, "nearest": match.nearest, "distance": match.distance,

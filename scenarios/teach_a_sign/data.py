@@ -26,6 +26,9 @@ from sensors.auslan import load_auslan
 
 #: a found demonstration matches the truth when both ends are within this many frames
 SEGMENT_TOLERANCE_S = 0.2
+#: the metrics (`<name>.x` … `.w`) that record the rotation an Auslan run's palm
+#: quaternions were signed against (`auslan_demos`)
+REFERENCE_METRIC = "auslan.palm_reference"
 
 
 @dataclass
@@ -129,7 +132,9 @@ def pseudo_demos(count: int, performers: int, repeats: int = 1, seed: int = 0,
 
 def auslan_demos(data_dir: str, hand: str = "right", signs: tuple[str, ...] | None = None,
                  drift: str = "none", velocity: bool = False) -> Demos:
-    """Every Auslan recording as a demonstration; `groups` is the session (tctoddS).
+    """Every Auslan recording as a demonstration; `groups` is the session (tctoddS). The
+    palm quaternions' sign is chosen against the recordings' mean rotation, recorded in
+    `stats` (`REFERENCE_METRIC`.x … .w) so a library can read new recordings the same way.
     `drift="session"` corrects each session's tracker offset, rotation and bend gain
     against its own statistics, `velocity` puts the hand's velocity in place of its
     position (`recognizers.drift`)."""
@@ -141,8 +146,11 @@ def auslan_demos(data_dir: str, hand: str = "right", signs: tuple[str, ...] | No
                                    np.array([r.session for r in recordings]))
         tracks = [HandTrack(f, t.fps, t.handedness, t.arm_length)
                   for f, t in zip(fixed, tracks, strict=True)]
+    reference = zip("xyzw", mean.as_quat(), strict=True)
+    stats = {"demos.kept": float(len(recordings))} | {
+        f"{REFERENCE_METRIC}.{axis}": float(v) for axis, v in reference}
     demos = _pack(tracks, [r.sign for r in recordings], [r.session for r in recordings],
-                  recordings[0].fps, {"demos.kept": float(len(recordings))})
+                  recordings[0].fps, stats)
     return demos.with_velocity() if velocity else demos
 
 

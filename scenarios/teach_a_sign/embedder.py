@@ -168,28 +168,32 @@ def _keep(stem: Path, recipe: dict, model: Any, open_set: OpenSet) -> None:
 
 
 def store_embedder(library: SignLibrary, model: Any, open_set: OpenSet,
-                   spec: Component) -> None:
-    """Keep `model` (its checkpoint), its open set and its spec in `library`."""
+                   spec: Component, reading: str = "") -> None:
+    """Keep `model` (its checkpoint), its open set, its spec and how its demonstration
+    files are read (`reading.GloveReading.record`; none: the Neuron glove's) in
+    `library`."""
     if not hasattr(model, "to_bytes"):
         raise UserError(f"embedder {spec.name!r} cannot be kept in a sign library: it has "
                         "no checkpoint (to_bytes / from_bytes)")
     library.set_model(model.to_bytes(), open_set.threshold,
                       int(getattr(model, "embedding_dim", 0)),
-                      embedder=json.dumps(spec.record()), cohort=open_set.cohort)
+                      embedder=json.dumps(spec.record()), cohort=open_set.cohort,
+                      reading=reading)
 
 
 def library_embedder(library: SignLibrary, new: tuple[Any, OpenSet] | None = None,
-                     spec: Component | None = None) -> Any:
+                     spec: Component | None = None, reading: str = "") -> Any:
     """The embedder stored in `library`; a library without one stores `new` (a trained
-    model and its open set, made from `spec`), else trains `spec` (default: the quick
-    preset's embedder, on the broad vocabulary, cached after the first time) first."""
+    model and its open set, made from `spec`, reading files as `reading` says), else
+    trains `spec` (default: the quick preset's embedder, on the broad vocabulary, cached
+    after the first time) first."""
     stored = library.model()
     if stored is not None:
         name = json.loads(library.embedder() or '{"name": "triplet-cnn"}')["name"]
         return recognizers.get(name).from_bytes(stored, library.path)
     spec = spec or preset_embedder()
     model, open_set = new if new is not None else cached_embedder(spec)
-    store_embedder(library, model, open_set, spec)
+    store_embedder(library, model, open_set, spec, reading)
     return model
 
 

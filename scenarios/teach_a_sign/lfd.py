@@ -25,6 +25,7 @@ from robots import get_robot
 from robots.retarget import Retargeted, retarget
 from robots.trajectory import Trajectory
 from scenarios.teach_a_sign.library import Example, Match, SignLibrary
+from scenarios.teach_a_sign.reading import NEURON, GloveReading
 from sensors.sources import glove_motion
 
 
@@ -39,14 +40,15 @@ class Embedder(Protocol):
 AUSLAN_SPACE = (np.array([0.55, 0.1, -0.15]), 1.0 / 0.6)
 
 
-def demonstration_from_file(path: str | Path, seconds: float = 5.0) -> HandTrack:
+def demonstration_from_file(path: str | Path, seconds: float = 5.0,
+                            reading: GloveReading = NEURON) -> HandTrack:
     """A BVH file — or a live glove address (`live:glove://127.0.0.1:7001`, listened to
     for `seconds`) — as one demonstration: the longest good segment if the recording
-    holds a session with rests, else the whole recording."""
-    if str(path).lower().endswith(".tsd"):  # read as BVH it fails on its first number
-        raise UserError(f"{path}: an Auslan recording; teach and recognize read BVH files "
-                        "and live gloves (Auslan sessions: hri run teach-a-sign --dataset "
-                        "auslan --data-dir DIR)")
+    holds a session with rests, else the whole recording. A library whose embedder
+    learned Auslan's glove (`reading`) reads `.tsd` files instead, a sign each."""
+    reading.check(path)
+    if reading.glove == "auslan":
+        return reading.read_auslan(path)
     track = track_from_bvh(glove_motion(str(path), seconds=seconds))
     segments = segment(track)
     good = [s for s, r in zip(segments, bad_reasons(track, segments), strict=True) if not r]

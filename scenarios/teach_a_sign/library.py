@@ -90,11 +90,13 @@ class SignLibrary:
 
     # -- the embedder stored with the library ----------------------------------------------
     def set_model(self, checkpoint: bytes | None, threshold: float, dim: int,
-                  embedder: str = "", cohort: CohortNorm | None = None) -> None:
+                  embedder: str = "", cohort: CohortNorm | None = None,
+                  reading: str = "") -> None:
         """The embedder's checkpoint (None: kept by the caller, as in an experiment's
-        in-memory library), its open-set threshold, its output size, its spec (JSON) and
-        the cohort its scores are normalised against (None: the threshold cuts plain
-        distances; `recognizers.score_norm`)."""
+        in-memory library), its open-set threshold, its output size, its spec (JSON), the
+        cohort its scores are normalised against (None: the threshold cuts plain
+        distances; `recognizers.score_norm`) and how demonstration files are read for it
+        (JSON, `reading.GloveReading`; none: the Neuron glove's)."""
         if cohort is not None and cohort.dim != dim:
             raise UserError(f"the cohort's embeddings have {cohort.dim} values, the "
                             f"embedder makes {dim}")
@@ -103,6 +105,8 @@ class SignLibrary:
             rows.append(("model", checkpoint))
         if embedder:
             rows.append(("embedder", embedder))
+        if reading:
+            rows.append(("reading", reading))
         if cohort is not None:
             rows += [("cohort", _blob(cohort.cohort)), ("cohort_top_k", str(cohort.top_k))]
         with self._transaction():
@@ -114,6 +118,11 @@ class SignLibrary:
     def embedder(self) -> str | None:
         """The stored embedder's spec (JSON: name and parameters), if one was recorded."""
         row = self.db.execute("SELECT value FROM meta WHERE key='embedder'").fetchone()
+        return None if row is None else str(row[0])
+
+    def reading(self) -> str | None:
+        """How the embedder's demonstration files are read (JSON), if recorded."""
+        row = self.db.execute("SELECT value FROM meta WHERE key='reading'").fetchone()
         return None if row is None else str(row[0])
 
     def model(self) -> bytes | None:

@@ -53,17 +53,21 @@ def sign_names() -> tuple[str, ...]:
     return SIGN_NAMES
 
 
-def demonstration(source: DemoSource):
-    """The demonstration (a `HandTrack`) that `source` names; `UserError` if it cannot."""
+def demonstration(source: DemoSource, library: str = ""):
+    """The demonstration (a `HandTrack`) that `source` names, a file read as `library`'s
+    embedder reads them (`reading`; a new library's default embedder reads BVH);
+    `UserError` if it cannot."""
     from scenarios.teach_a_sign.lfd import demonstration_from_file
+    from scenarios.teach_a_sign.reading import NEURON, library_reading
 
     if source.path:
+        reading = (library_reading(library) if library else None) or NEURON
         if source.path.startswith("live:"):  # e.g. live:glove://127.0.0.1:7001, 5 s
-            return demonstration_from_file(source.path)
+            return demonstration_from_file(source.path, reading=reading)
         path = Path(source.path).expanduser()
         if not path.is_file():
             raise UserError(f"demonstration file {str(path)!r} does not exist")
-        return demonstration_from_file(path)
+        return demonstration_from_file(path, reading=reading)
     from performers.glove import record_session
     from performers.people import make_performers
     from performers.signs import sign
@@ -97,7 +101,7 @@ def teach_sign(config: TeachConfig, name: str, source: DemoSource) -> str:
 
     if not name.strip():
         raise UserError("type the sign's name first")
-    track = demonstration(source)
+    track = demonstration(source, config.library)
     with open_library(config.library) as library:
         done = teach(library, library_model(library, config), name.strip(), track,
                      source.describe(), config.robot)
@@ -112,7 +116,7 @@ def recognise_sign(config: TeachConfig, source: DemoSource) -> tuple[str, str]:
 
     if not Path(config.library).is_file():
         raise UserError(f"sign library {config.library!r} does not exist: teach a sign first")
-    track = demonstration(source)
+    track = demonstration(source, config.library)
     with open_library(config.library) as library:
         if not library.names():
             raise UserError(f"{config.library}: no signs taught yet")

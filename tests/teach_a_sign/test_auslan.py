@@ -2,11 +2,16 @@
 
 from __future__ import annotations
 
+import json
+import shutil
+import sqlite3
+
 import numpy as np
 import pytest
 
 import scenarios
 from common.errors import UserError
+from console.cli import main
 from recognizers.hand_track import track_from_auslan
 from scenarios.events import Recorder
 from scenarios.teach_a_sign.data import auslan_demos
@@ -78,3 +83,73 @@ def test_too_few_signs_for_the_class_disjoint_folds_is_refused(tmp_path) -> None
     with pytest.raises(UserError, match=r"Auslan: 3 sign\(s\); 2 class-disjoint folds need "
                                         r"at least 4"):
         scenario.execute(config, Recorder())
+
+
+@pytest.fixture(scope="module")
+def auslan_run(tmp_path_factory):
+    """A tiny teach-a-sign run on four random-glove signs over two sessions, as
+    `hri run` writes it (its checkpoint, config and metrics)."""
+    root = tmp_path_factory.mktemp("auslan")
+    for session in ("tctodd1", "tctodd2"):
+        _write_session(root / "auslan" / session, ("cold", "hot", "wet", "dry"), takes=3)
+    assert main(["run", "teach-a-sign", "--runs-dir", str(root / "runs"), "--executor",
+                 "serial", "--set", "dataset=auslan", "--set", f"data_dir={root}",
+                 "--set", "auslan_folds=2", "--set", "rounds=20", "--set", "eval_repeats=1",
+                 "--set", "episodes=1", "--set", "embedder.width=4", "--set",
+                 "embedder.max_epochs=2", "--set", "frame_width=32", "--set",
+                 "frame_height=24"]) == 0
+    (run,) = (root / "runs").iterdir()
+    return root, run
+
+
+def _teach(lib, demo, model=None) -> int:
+    return main(["teach", "--name", "cold", "--demo", str(demo), "--library", str(lib)]
+                + (["--model", str(model)] if model else []))
+
+
+def test_a_library_from_an_auslan_run_reads_tsd_files_as_the_run_did(auslan_run, tmp_path,
+                                                                      capsys) -> None:
+    root, run = auslan_run
+    metrics = json.loads((run / "results.json").read_text())["metrics"]
+    lib, demo = tmp_path / "auslan.db", root / "auslan" / "tctodd1" / "cold-1.tsd"
+    assert _teach(lib, demo, run / "models" / "cnn.safetensors") == 0  # no --threshold
+    db = sqlite3.connect(lib)
+    meta = dict(db.execute("SELECT key, value FROM meta"))
+    reading = json.loads(meta["reading"])
+    assert reading["glove"] == "auslan" and reading["hand"] == "right"
+    assert reading["reference"] == [metrics[f"auslan.palm_reference.{a}"] for a in "xyzw"]
+    assert float(meta["threshold"]) == metrics["open_set.threshold"]  # the run's, for it
+    assert json.loads(meta["embedder"])["width"] == 4  # the run's spec, not a preset's
+    capsys.readouterr()
+    assert main(["--json", "recognize", "--demo", str(demo), "--library", str(lib)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["sign"] == "cold" and out["distance"] < 1e-4
+    # the other glove's file is refused by name, and nothing stored is touched
+    bvh = tmp_path / "take.bvh"
+    bvh.write_text("HIERARCHY\n")
+    assert main(["recognize", "--demo", str(bvh), "--library", str(lib)]) == 2
+    assert "take.bvh: not an Auslan recording (.tsd)" in capsys.readouterr().err
+    assert [r[0] for r in sqlite3.connect(lib).execute("SELECT name FROM signs")] == ["cold"]
+
+
+def test_a_run_a_library_cannot_read_as_it_did_is_refused(auslan_run, tmp_path,
+                                                          capsys) -> None:
+    root, run = auslan_run
+    demo = root / "auslan" / "tctodd1" / "cold-1.tsd"
+    copy = tmp_path / run.name
+    shutil.copytree(run, copy)
+    results = json.loads((copy / "results.json").read_text())
+    results["config"]["velocity"] = True
+    (copy / "results.json").write_text(json.dumps(results))
+    assert _teach(tmp_path / "v.db", demo, copy / "models" / "cnn.safetensors") == 2
+    assert "changed by velocity = True" in capsys.readouterr().err
+    results["config"]["velocity"] = False
+    results["metrics"] = {k: v for k, v in results["metrics"].items()
+                          if not k.startswith("auslan.palm_reference")}
+    (copy / "results.json").write_text(json.dumps(results))
+    assert _teach(tmp_path / "r.db", demo, copy / "models" / "cnn.safetensors") == 2
+    assert "no auslan.palm_reference.x … .w metrics" in capsys.readouterr().err
+    (copy / "results.json").write_text("{")
+    assert _teach(tmp_path / "j.db", demo, copy / "models" / "cnn.safetensors") == 2
+    assert "results.json: not a run's results.json" in capsys.readouterr().err
+    assert not any(tmp_path.glob("*.db"))  # refused before any library was made
