@@ -16,6 +16,9 @@ Written here because scikit-learn and scipy have no cohort score normalisation.
 
 from __future__ import annotations
 
+import io
+from pathlib import Path
+
 import numpy as np
 
 from common.errors import UserError
@@ -41,6 +44,20 @@ class CohortNorm:
     @property
     def dim(self) -> int:
         return int(self.cohort.shape[1])
+
+    def npy_bytes(self) -> bytes:
+        """The cohort as a `.npy` file (numpy's own format: loads without pickle)."""
+        buffer = io.BytesIO()
+        np.save(buffer, self.cohort, allow_pickle=False)
+        return buffer.getvalue()
+
+    @classmethod
+    def load(cls, path: str | Path, top_k: int = TOP_K) -> CohortNorm:
+        """A cohort kept by `npy_bytes`; `UserError` naming the file if it is not one."""
+        try:
+            return cls(np.load(path, allow_pickle=False), top_k)
+        except (OSError, ValueError) as exc:
+            raise UserError(f"{path}: not a cohort of embeddings (.npy): {exc}") from None
 
     def stats(self, embeddings: np.ndarray) -> np.ndarray:
         """(n, 2): mean and spread of each embedding's distances to its `top_k` nearest

@@ -65,15 +65,15 @@ def _library_model(library: SignLibrary, args: argparse.Namespace):
         raise UserError(f"{library.path}: no signs taught yet (hri teach first)")
     if args.model:
         run = run_checkpoint(args.model)
-        threshold = run.threshold if args.threshold is None else args.threshold
-        if threshold is None:
+        open_set = run.open_set if args.threshold is None else OpenSet(args.threshold)
+        if open_set is None:
             raise UserError(f"--model {args.model}: give --threshold (no run of this "
-                            "checkpoint calibrated one: a run's open_set.threshold is for "
-                            "the network its episodes used)")
+                            "checkpoint calibrated one: a run calibrates the network its "
+                            "episodes used)")
         spec = (build_config(TeachASignConfig, {"embedder": run.spec}, str(args.model)
                              ).embedder if run.spec else _embedder_spec(args))
-        return library_embedder(library, (load_checkpoint(args.model, spec.name),
-                                          OpenSet(threshold)), spec, run.reading.record())
+        return library_embedder(library, (load_checkpoint(args.model, spec.name), open_set),
+                                spec, run.reading.record())
     spec = _embedder_spec(args)
     print(f"hri: new library: the {args.preset} preset's embedder ({spec.name}) from the "
           "cache, else trained (about two minutes on two free cores, once; a quick "

@@ -15,12 +15,9 @@ drawn the same way) keeps it in that cache instead of leaving it to be trained a
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 from pathlib import Path
 from typing import Any
-
-import numpy as np
 
 import recognizers
 from common.errors import UserError
@@ -150,17 +147,15 @@ def _load(cls: Any, stem: Path) -> tuple[Any, OpenSet] | None:
         return None
     try:
         kept = json.loads(meta.read_text())
-        return cls.load(weights), OpenSet(float(kept["threshold"]), CohortNorm(
-            np.load(cohort, allow_pickle=False), int(kept["cohort_top_k"])))
+        return cls.load(weights), OpenSet(float(kept["threshold"]), CohortNorm.load(
+            cohort, int(kept["cohort_top_k"])))
     except (OSError, ValueError, KeyError, UserError):
         return None
 
 
 def _keep(stem: Path, recipe: dict, model: Any, open_set: OpenSet) -> None:
     weights, meta, cohort = _files(stem)
-    buffer = io.BytesIO()
-    np.save(buffer, open_set.cohort.cohort, allow_pickle=False)
-    for path, data in ((weights, model.to_bytes()), (cohort, buffer.getvalue()), (
+    for path, data in ((weights, model.to_bytes()), (cohort, open_set.cohort.npy_bytes()), (
             meta, json.dumps(recipe | {"threshold": open_set.threshold,
                                        "cohort_top_k": open_set.cohort.top_k},
                              indent=1).encode())):

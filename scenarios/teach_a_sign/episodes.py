@@ -101,7 +101,7 @@ def _queries(library: SignLibrary, embeddings: np.ndarray, demos: Demos, who: st
 def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
                  fold: Fold | None, result: Result, events: Events,
                  calibration: Demos | None = None,
-                 cohort_images: np.ndarray | None = None) -> list:
+                 cohort_images: np.ndarray | None = None) -> tuple[list, OpenSet]:
     """Every person teaches `episodes` signs once each into a fresh library (see the
     module docstring): `episodes.recognised` is the share of the taught signs' queries
     recognised, `episodes.unknown_rejected` the share of the untaught signs' queries that
@@ -111,7 +111,7 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
     network trained on) the libraries rank and cut S-norm scores against a cohort of
     them, as `hri teach`'s do, and `episodes.plain.*` are the same lessons cut on plain
     distances beside them. Returns the lessons (`draw_lessons`), for scoring the same
-    queries otherwise."""
+    queries otherwise, and the open set the libraries had."""
     first = [fold.name] if fold is not None and fold.name in demos.classes else []
     lessons = draw_lessons(demos, config.episodes, first, config.seed)
     if calibration is None:
@@ -148,7 +148,7 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
     if open_set is not plain:
         record_rates(result, "episodes.plain",
                      *rates(recognised_only(lessons, plain, embeddings, demos)))
-    return lessons
+    return lessons, open_set
 
 
 def _library(open_set: OpenSet, dim: int) -> SignLibrary:

@@ -22,10 +22,11 @@ import numpy as np
 
 from common.errors import UserError
 from recognizers.hand_track import HandTrack, track_from_auslan
+from recognizers.score_norm import TOP_K, CohortNorm
 from scenarios.teach_a_sign.data import REFERENCE_METRIC
 from scenarios.teach_a_sign.library import SignLibrary
 from scenarios.teach_a_sign.protocol import label
-from scenarios.teach_a_sign.unseen import PROTOCOL
+from scenarios.teach_a_sign.unseen import PROTOCOL, OpenSet
 from sensors.auslan import read_tsd
 
 
@@ -93,16 +94,17 @@ class RunCheckpoint:
     """What a library takes from the run a checkpoint came from."""
 
     reading: GloveReading
-    threshold: float | None  # the open-set threshold the run calibrated for this checkpoint
-    spec: dict | None        # the run's embedder record (name and parameters)
+    open_set: OpenSet | None  # what the run's episodes cut this checkpoint's matches with
+    spec: dict | None         # the run's embedder record (name and parameters)
 
 
 def run_checkpoint(path: str | Path) -> RunCheckpoint:
     """`runs/<run>/models/<name>.safetensors`'s run, from its `results.json`: Auslan or
-    synthetic, the hand, the palm reference, and `open_set.threshold` when the checkpoint
-    is the one the run's episodes calibrated it for (an Auslan run's `cnn`, a synthetic
-    run's `cnn_strict_unseen`). A checkpoint outside a run folder reads the Neuron glove
-    and has no threshold of its own."""
+    synthetic, the hand, the palm reference, and the open set when the checkpoint is the
+    one the run's episodes calibrated it for (an Auslan run's `cnn`, a synthetic run's
+    `cnn_strict_unseen`): the cohort kept beside it (`<name>.cohort.npy`) with
+    `open_set.normalised_threshold`, else `open_set.threshold` on plain distances. A
+    checkpoint outside a run folder reads the Neuron glove and has no open set."""
     path = Path(path)
     results = path.parent.parent / "results.json"
     if path.parent.name != "models" or not results.is_file():
@@ -131,6 +133,13 @@ def run_checkpoint(path: str | Path) -> RunCheckpoint:
     calibrated = label(spec["name"]) if isinstance(spec, dict) and "name" in spec else None
     if calibrated and not auslan and config.get("vocabulary", 0):
         calibrated = f"{calibrated}_{PROTOCOL}"
-    threshold = metrics.get("open_set.threshold") if path.stem == calibrated else None
-    return RunCheckpoint(reading, None if threshold is None else float(threshold),
-                         spec if isinstance(spec, dict) else None)
+    open_set = None
+    if path.stem == calibrated:
+        cohort = path.with_name(f"{path.stem}.cohort.npy")
+        if cohort.is_file() and "open_set.normalised_threshold" in metrics:
+            top_k = int(metrics.get("open_set.cohort_top_k", TOP_K))
+            open_set = OpenSet(float(metrics["open_set.normalised_threshold"]),
+                               CohortNorm.load(cohort, top_k))
+        elif "open_set.threshold" in metrics:
+            open_set = OpenSet(float(metrics["open_set.threshold"]))
+    return RunCheckpoint(reading, open_set, spec if isinstance(spec, dict) else None)

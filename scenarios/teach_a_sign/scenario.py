@@ -140,15 +140,16 @@ def run(config: TeachASignConfig, events: Events,
                                     progress_total=total)
     first = plan["loco"][0] if plan["loco"] else None
     model = protocol.models.get(f"loco:{first.name}") if first else None
+    kept = label(c.embedder.name)  # the checkpoint of the network the episodes use
     if model is not None and hasattr(model, "to_bytes"):
-        result.models[label(c.embedder.name)] = model.to_bytes()
+        result.models[kept] = model.to_bytes()
     calibration, cohort = None, None if first is None else demos.images[first.train]
     if vocabulary is not None and PROTOCOL in protocol.models:
         # episodes with the network that saw no paper sign, its threshold from
         # pseudo-signs it did not train on
-        first, model = None, protocol.models[PROTOCOL]
+        first, model, kept = None, protocol.models[PROTOCOL], f"{kept}_{PROTOCOL}"
         if hasattr(model, "to_bytes"):
-            result.models[f"{label(c.embedder.name)}_{PROTOCOL}"] = model.to_bytes()
+            result.models[kept] = model.to_bytes()
         if keep_run_embedder(c, model, vocabulary):
             events.log("its strict-unseen network is kept as the embedder `hri teach` "
                        "gives a new library")
@@ -161,7 +162,11 @@ def run(config: TeachASignConfig, events: Events,
         result.frames[f"state_image_{k}_{demos.labels[k]}"] = state_image_rgb(demos.images[k])
     if c.episodes > 0 and model is not None:
         events.progress(total - c.episodes, total, "teach → recognise → perform")
-        lessons = run_episodes(c, demos, model, first, result, events, calibration, cohort)
+        lessons, open_set = run_episodes(c, demos, model, first, result, events,
+                                         calibration, cohort)
+        if open_set.cohort is not None and kept in result.models:  # for `hri teach --model`
+            result.files[f"models/{kept}.cohort.npy"] = open_set.cohort.npy_bytes()
+            result.metrics["open_set.cohort_top_k"] = float(open_set.cohort.top_k)
         if bound:  # the very queries the episodes asked
             score_bound(bound_models, vocabulary, demos, lessons, c.seed, result)
     events.progress(total, total, "done")

@@ -118,7 +118,12 @@ def test_a_library_from_an_auslan_run_reads_tsd_files_as_the_run_did(auslan_run,
     reading = json.loads(meta["reading"])
     assert reading["glove"] == "auslan" and reading["hand"] == "right"
     assert reading["reference"] == [metrics[f"auslan.palm_reference.{a}"] for a in "xyzw"]
-    assert float(meta["threshold"]) == metrics["open_set.threshold"]  # the run's, for it
+    # the open set the run's episodes cut with: its cohort (kept beside the checkpoint)
+    # and the threshold on S-norm scores against it
+    assert float(meta["threshold"]) == metrics["open_set.normalised_threshold"]
+    cohort = np.load(run / "models" / "cnn.cohort.npy")
+    assert np.frombuffer(meta["cohort"], np.float32).tolist() == cohort.ravel().tolist()
+    assert int(meta["cohort_top_k"]) == metrics["open_set.cohort_top_k"]
     assert json.loads(meta["embedder"])["width"] == 4  # the run's spec, not a preset's
     capsys.readouterr()
     assert main(["--json", "recognize", "--demo", str(demo), "--library", str(lib)]) == 0
@@ -149,6 +154,11 @@ def test_a_run_a_library_cannot_read_as_it_did_is_refused(auslan_run, tmp_path,
     (copy / "results.json").write_text(json.dumps(results))
     assert _teach(tmp_path / "r.db", demo, copy / "models" / "cnn.safetensors") == 2
     assert "no auslan.palm_reference.x … .w metrics" in capsys.readouterr().err
+    (copy / "models" / "cnn.cohort.npy").write_bytes(b"not numpy")
+    results["metrics"] = json.loads((run / "results.json").read_text())["metrics"]
+    (copy / "results.json").write_text(json.dumps(results))
+    assert _teach(tmp_path / "c.db", demo, copy / "models" / "cnn.safetensors") == 2
+    assert "cnn.cohort.npy: not a cohort of embeddings" in capsys.readouterr().err
     (copy / "results.json").write_text("{")
     assert _teach(tmp_path / "j.db", demo, copy / "models" / "cnn.safetensors") == 2
     assert "results.json: not a run's results.json" in capsys.readouterr().err
