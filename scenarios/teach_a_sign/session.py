@@ -60,8 +60,8 @@ def demonstration(source: DemoSource, library: str = ""):
     from scenarios.teach_a_sign.lfd import demonstration_from_file
     from scenarios.teach_a_sign.reading import NEURON, library_reading
 
+    reading = (library_reading(library) if library else None) or NEURON
     if source.path:
-        reading = (library_reading(library) if library else None) or NEURON
         if source.path.startswith("live:"):  # e.g. live:glove://127.0.0.1:7001, 5 s
             return demonstration_from_file(source.path, reading=reading)
         path = Path(source.path).expanduser()
@@ -73,6 +73,9 @@ def demonstration(source: DemoSource, library: str = ""):
     from performers.signs import sign
     from sensors.bvh import write_bvh
 
+    if reading != NEURON:
+        raise UserError(f"{source.describe()}: synthetic performers sign with the Neuron "
+                        f"glove, and this library's embedder reads {reading.describe()}")
     if not 1 <= source.performer <= PERFORMERS:
         raise UserError(f"performer must be 1..{PERFORMERS}, got {source.performer}")
     rng = np.random.default_rng(1000 * source.take + source.performer)

@@ -15,6 +15,7 @@ from console.cli import main
 from recognizers.hand_track import track_from_auslan
 from scenarios.events import Recorder
 from scenarios.teach_a_sign.data import auslan_demos
+from scenarios.teach_a_sign.session import DemoSource, TeachConfig, recognise_sign
 from sensors.auslan import load_auslan, read_tsd
 
 
@@ -163,3 +164,19 @@ def test_a_run_a_library_cannot_read_as_it_did_is_refused(auslan_run, tmp_path,
     assert _teach(tmp_path / "j.db", demo, copy / "models" / "cnn.safetensors") == 2
     assert "results.json: not a run's results.json" in capsys.readouterr().err
     assert not any(tmp_path.glob("*.db"))  # refused before any library was made
+
+
+def test_the_teach_screen_reads_files_as_its_library_does(auslan_run, tmp_path) -> None:
+    """The TUI's Teach session: an Auslan library takes `.tsd` paths and refuses a
+    synthetic performer (who signs with the Neuron glove) by name."""
+    root, run = auslan_run
+    lib = tmp_path / "auslan.db"
+    assert _teach(lib, root / "auslan" / "tctodd1" / "cold-1.tsd",
+                  run / "models" / "cnn.safetensors") == 0
+    config = TeachConfig(library=str(lib))
+    sign, why = recognise_sign(config, DemoSource(path=str(root / "auslan" / "tctodd1" /
+                                                           "cold-1.tsd")))
+    assert sign == "cold" and "distance 0.000" in why
+    with pytest.raises(UserError, match="synthetic performers sign with the Neuron glove, "
+                                        r"and this library's embedder reads Auslan"):
+        recognise_sign(config, DemoSource(sign="Blue"))
