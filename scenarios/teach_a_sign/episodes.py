@@ -1,7 +1,10 @@
 """Teach → recognise → perform episodes at the end of a teach-a-sign run.
 
 With the strict-unseen network when it ran (no paper sign in its training), else the first
-leave-one-class-out network (so at least one taught sign is one it never saw). Every
+fold's network: on the signs that fold held out when they are enough for lessons (an
+Auslan fold's, a quarter of the classes), so every sign taught and asked is one the
+network never trained on, as a user's will be; a leave-one-class-out fold holds out one,
+and then every sign is used, the first teacher starting with that one. Every
 person in turn is the teacher: they teach `episodes` signs once each into a fresh library,
 every other person's demonstration of those signs is recognised, and every sign not
 taught, shown by everybody, must come out `unknown`. One teacher with three signs gives
@@ -110,13 +113,19 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
     did not train on), else the fold's validation data. With `cohort_images` (what the
     network trained on) the libraries rank and cut S-norm scores against a cohort of
     them, as `hri teach`'s do, and `episodes.plain.*` are the same lessons cut on plain
-    distances beside them. Returns the lessons (`draw_lessons`), for scoring the same
-    queries otherwise, and the open set the libraries had."""
-    first = [fold.name] if fold is not None and fold.name in demos.classes else []
-    lessons = draw_lessons(demos, config.episodes, first, config.seed)
+    distances beside them. Returns the lessons (`draw_lessons`, over the demonstrations
+    asked: `demos`, or its held-out signs' share), for scoring the same queries
+    otherwise, and the open set the libraries had."""
     if calibration is None:
         calibration = demos.subset(np.isin(np.arange(len(demos)), fold.val)
                                    ) if fold is not None else demos
+    asked = _unseen_signs(demos, fold, config.episodes)
+    if asked is not demos:
+        events.log(f"episodes: the {len(asked.classes)} signs the first fold's network "
+                   "never trained on")
+    demos = asked
+    first = [fold.name] if fold is not None and fold.name in demos.classes else []
+    lessons = draw_lessons(demos, config.episodes, first, config.seed)
     cal = (model, calibration.images, calibration.labels, calibration.groups)
     plain = OpenSet(open_set_threshold(*cal))
     result.metrics["open_set.threshold"] = plain.threshold
@@ -149,6 +158,15 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
         record_rates(result, "episodes.plain",
                      *rates(recognised_only(lessons, plain, embeddings, demos)))
     return lessons, open_set
+
+
+def _unseen_signs(demos: Demos, fold: Fold | None, count: int) -> Demos:
+    """The demonstrations of the signs `fold` held out when there are more than `count`
+    of them (some to teach, some left untaught), else all of `demos`."""
+    if fold is None:
+        return demos
+    held = np.unique(demos.labels[fold.test])
+    return demos.subset(np.isin(demos.labels, held)) if len(held) > count else demos
 
 
 def _library(open_set: OpenSet, dim: int) -> SignLibrary:

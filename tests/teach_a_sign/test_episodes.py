@@ -5,8 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from scenarios.teach_a_sign.data import Demos
-from scenarios.teach_a_sign.episodes import _queries, draw_lessons, recognised_at_rejection
+from scenarios.teach_a_sign.episodes import (
+    _queries,
+    _unseen_signs,
+    draw_lessons,
+    recognised_at_rejection,
+)
 from scenarios.teach_a_sign.library import Example, SignLibrary
+from scenarios.teach_a_sign.protocol import Fold
 
 
 def _demos() -> Demos:
@@ -67,3 +73,19 @@ def test_the_best_cut_recognises_what_scores_under_the_untaught_share_it_rejects
     # rejecting less lets more through: 50 % cuts at 6, all three right ones pass
     assert recognised_at_rejection(taught + untaught, rejected=0.5) == 0.75
     assert np.isnan(recognised_at_rejection(taught))
+
+
+def test_a_fold_holding_out_enough_signs_is_taught_only_those() -> None:
+    """An Auslan fold holds out a quarter of the classes: the episodes teach and ask only
+    them (the network never trained on them); a leave-one-class-out fold's one sign is
+    too few for lessons, so every sign is used."""
+    demos = _demos()
+    idx = np.arange(len(demos))
+    held = np.isin(demos.labels, ["A", "B", "C"])
+    fold = Fold("A+B+C", idx[~held], idx[~held][:1], idx[held], idx[held])
+    asked = _unseen_signs(demos, fold, 2)
+    assert asked.classes == ["A", "B", "C"] and len(asked) == held.sum()
+    one = Fold("D", idx[~held], idx[~held][:1], idx[demos.labels == "D"], idx)
+    assert _unseen_signs(demos, one, 2) is demos
+    assert _unseen_signs(demos, fold, 3) is demos  # three signs cannot leave one untaught
+    assert _unseen_signs(demos, None, 2) is demos
