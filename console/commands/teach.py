@@ -2,7 +2,7 @@
 
 The robot's memory is a sign library file (SQLite, `--library`, default `signs.db`). A new
 library takes its embedder from `--model` (a checkpoint from a teach-a-sign run's
-`models/`: the run's folder gives its threshold and which glove's files it reads — an
+`models/`: the run's folder gives its open set and which glove's files it reads — an
 Auslan run's reads `.tsd`) or, without one, trains the small default embedder on
 synthetic performers first (about two minutes on two free cores, once; deterministic for
 the seed and thread count).

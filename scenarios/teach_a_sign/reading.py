@@ -86,7 +86,13 @@ def library_reading(path: str | Path) -> GloveReading | None:
     if not Path(path).is_file():
         return None
     with SignLibrary(path) as library:
-        return GloveReading.from_record(library.reading()) if library.model() else None
+        if library.model() is None:
+            return None
+        try:
+            return GloveReading.from_record(library.reading())
+        except (ValueError, KeyError, TypeError) as exc:
+            raise UserError(f"{path}: its record of how files are read is damaged "
+                            f"({exc!r})") from None
 
 
 @dataclass(frozen=True)

@@ -180,3 +180,14 @@ def test_the_teach_screen_reads_files_as_its_library_does(auslan_run, tmp_path) 
     with pytest.raises(UserError, match="synthetic performers sign with the Neuron glove, "
                                         r"and this library's embedder reads Auslan"):
         recognise_sign(config, DemoSource(sign="Blue"))
+
+
+def test_a_library_with_a_damaged_reading_is_named(auslan_run, tmp_path, capsys) -> None:
+    root, run = auslan_run
+    lib, demo = tmp_path / "auslan.db", root / "auslan" / "tctodd1" / "cold-1.tsd"
+    assert _teach(lib, demo, run / "models" / "cnn.safetensors") == 0
+    with sqlite3.connect(lib) as db:
+        db.execute("UPDATE meta SET value='{\"glove\": ' WHERE key='reading'")
+    capsys.readouterr()
+    assert main(["recognize", "--demo", str(demo), "--library", str(lib)]) == 2
+    assert "auslan.db: its record of how files are read is damaged" in capsys.readouterr().err
