@@ -54,7 +54,7 @@ class TeachScreen(Screen):
                     "robot imitate it", classes="heading")
         with Horizontal(classes="teach-row"):
             yield Label("demo", classes="teach-label")
-            yield Select([("synthetic performer", "synthetic"), ("BVH file", "file")],
+            yield Select([("synthetic performer", "synthetic"), ("glove file", "file")],
                          value="synthetic", allow_blank=False, id="source", compact=True)
             yield Select([(s, s) for s in self.signs], value=self.signs[0],
                          allow_blank=False, id="sign", compact=True)
@@ -63,7 +63,9 @@ class TeachScreen(Screen):
             yield Input("1", id="take", compact=True, tooltip="which take (any number)")
         with Horizontal(classes="teach-row"):
             yield Label("file", classes="teach-label")
-            yield Input("", id="path", compact=True, placeholder="path/to/demo.bvh or live:glove://127.0.0.1:7001",
+            yield Input("", id="path", compact=True,
+                        placeholder="demo.bvh, live:glove://127.0.0.1:7001, or an Auslan "
+                                    ".tsd for a library made from an Auslan run",
                         disabled=True)
         with Horizontal(classes="teach-row"):
             yield Label("name", classes="teach-label")
@@ -90,7 +92,8 @@ class TeachScreen(Screen):
 
     def _intro(self) -> None:
         self._say("1. pick a demonstration (a synthetic performer signing one of the 16 "
-                  "signs, or a BVH file)  2. type its name, Teach (ctrl+t)  3. pick another "
+                  "signs, or a glove file: BVH, or Auslan .tsd for a library made from an "
+                  "Auslan run)  2. type its name, Teach (ctrl+t)  3. pick another "
                   "take or performer, Recognise (ctrl+r): the robot performs what it "
                   "recognised.  The first Teach trains the library's embedder (about "
                   "two minutes on two free cores, once: then it is cached; after a quick "
