@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -34,7 +35,12 @@ from scenarios.teach_a_sign.lfd import (
     teach,
 )
 from scenarios.teach_a_sign.library import SignLibrary
-from scenarios.teach_a_sign.reading import NEURON, GloveReading, library_reading, run_checkpoint
+from scenarios.teach_a_sign.reading import (
+    NEURON,
+    RunCheckpoint,
+    library_reading,
+    run_checkpoint,
+)
 from scenarios.teach_a_sign.scenario import SCENARIO
 from scenarios.teach_a_sign.unseen import OpenSet
 
@@ -54,8 +60,10 @@ def _embedder_spec(args: argparse.Namespace) -> Component:
     return SCENARIO.make_config(args.preset, overrides=overrides).embedder
 
 
-def _library_model(library: SignLibrary, args: argparse.Namespace):
-    """The library's embedder, with the command line's rules for a new library."""
+def _library_model(library: SignLibrary, args: argparse.Namespace,
+                   run: RunCheckpoint | None = None):
+    """The library's embedder, with the command line's rules for a new library (`run`:
+    `--model`'s, from `_model_run`)."""
     if library.model() is not None:
         if getattr(args, "model", None):
             raise UserError(f"{library.path} already has its embedder; --model is only for "
@@ -63,17 +71,11 @@ def _library_model(library: SignLibrary, args: argparse.Namespace):
         return library_embedder(library)
     if not hasattr(args, "model"):
         raise UserError(f"{library.path}: no signs taught yet (hri teach first)")
-    if args.model:
-        run = run_checkpoint(args.model)
-        open_set = run.open_set if args.threshold is None else OpenSet(args.threshold)
-        if open_set is None:
-            raise UserError(f"--model {args.model}: give --threshold (no run of this "
-                            "checkpoint calibrated one: a run calibrates the network its "
-                            "episodes used)")
+    if run is not None:  # a new library given --model
         spec = (build_config(TeachASignConfig, {"embedder": run.spec}, str(args.model)
                              ).embedder if run.spec else _embedder_spec(args))
-        return library_embedder(library, (load_checkpoint(args.model, spec.name), open_set),
-                                spec, run.reading.record())
+        return library_embedder(library, (load_checkpoint(args.model, spec.name),
+                                          run.open_set), spec, run.reading.record())
     spec = _embedder_spec(args)
     print(f"hri: new library: the {args.preset} preset's embedder ({spec.name}) from the "
           "cache, else trained (about two minutes on two free cores, once; a quick "
@@ -81,21 +83,29 @@ def _library_model(library: SignLibrary, args: argparse.Namespace):
     return library_embedder(library, spec=spec)
 
 
-def _reading(args: argparse.Namespace) -> GloveReading:
-    """How `--demo` is read: as the library's embedder reads files, or, for a new
-    library, as the one it will be given does."""
-    kept = library_reading(args.library)
-    if kept is not None:
-        return kept
-    return run_checkpoint(args.model).reading if getattr(args, "model", None) else NEURON
+def _model_run(args: argparse.Namespace) -> RunCheckpoint:
+    """What `--model`'s run folder says of it, its open set `--threshold`'s when given."""
+    run = run_checkpoint(args.model)
+    if args.threshold is not None:
+        run = replace(run, open_set=OpenSet(args.threshold))
+    if run.open_set is None:
+        raise UserError(f"--model {args.model}: give --threshold (no run of this "
+                        "checkpoint calibrated one: a run calibrates the network its "
+                        "episodes used)")
+    return run
 
 
 def cmd_teach(args: argparse.Namespace) -> int:
     torch.set_num_threads(1)
-    track = demonstration_from_file(args.demo, args.seconds, _reading(args))
+    # the demo is read as the library's embedder reads files, or, for a new library, as
+    # the one it is given does; all checked before any library file is made
+    reading = library_reading(args.library)
+    run = _model_run(args) if reading is None and args.model else None
+    track = demonstration_from_file(args.demo, args.seconds,
+                                    reading or (run.reading if run else NEURON))
     mode = "replace" if args.replace else "new" if args.new else "add"
     with SignLibrary(args.library) as library:
-        model = _library_model(library, args)
+        model = _library_model(library, args, run)
         done = teach(library, model, args.name, track, str(args.demo), args.robot, mode)
     err = done.imitation
     info = {"sign": done.name, "examples": done.examples, "library": args.library,
@@ -112,7 +122,8 @@ def cmd_recognize(args: argparse.Namespace) -> int:
     torch.set_num_threads(1)
     if not Path(args.library).is_file():
         raise UserError(f"sign library {args.library!r} does not exist (hri teach first)")
-    track = demonstration_from_file(args.demo, args.seconds, _reading(args))
+    track = demonstration_from_file(args.demo, args.seconds,
+                                    library_reading(args.library) or NEURON)
     with SignLibrary(args.library) as library:
         match = recognize(library, _library_model(library, args), track)
     info = {"sign": match.sign, "nearest": match.nearest, "distance": match.distance,

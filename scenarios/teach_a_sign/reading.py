@@ -25,8 +25,7 @@ from recognizers.hand_track import HandTrack, track_from_auslan
 from recognizers.score_norm import TOP_K, CohortNorm
 from scenarios.teach_a_sign.data import REFERENCE_METRIC
 from scenarios.teach_a_sign.library import SignLibrary
-from scenarios.teach_a_sign.protocol import label
-from scenarios.teach_a_sign.unseen import PROTOCOL, OpenSet
+from scenarios.teach_a_sign.unseen import OpenSet
 from sensors.auslan import read_tsd
 
 
@@ -107,10 +106,10 @@ class RunCheckpoint:
 def run_checkpoint(path: str | Path) -> RunCheckpoint:
     """`runs/<run>/models/<name>.safetensors`'s run, from its `results.json`: Auslan or
     synthetic, the hand, the palm reference, and the open set when the checkpoint is the
-    one the run's episodes calibrated it for (an Auslan run's `cnn`, a synthetic run's
-    `cnn_strict_unseen`): the cohort kept beside it (`<name>.cohort.npy`) with
-    `open_set.normalised_threshold`, else `open_set.threshold` on plain distances. A
-    checkpoint outside a run folder reads the Neuron glove and has no open set."""
+    one the run's episodes cut with (an Auslan run's `cnn`, a synthetic run's
+    `cnn_strict_unseen`: the one the run keeps its cohort beside, `<name>.cohort.npy`)
+    — that cohort and `open_set.normalised_threshold`. A checkpoint outside a run folder
+    reads the Neuron glove and has no open set."""
     path = Path(path)
     results = path.parent.parent / "results.json"
     if path.parent.name != "models" or not results.is_file():
@@ -136,16 +135,9 @@ def run_checkpoint(path: str | Path) -> RunCheckpoint:
         reading = GloveReading("auslan", str(config.get("hand", "right")),
                                tuple(float(metrics[k]) for k in keys))
     spec = config.get("embedder")
-    calibrated = label(spec["name"]) if isinstance(spec, dict) and "name" in spec else None
-    if calibrated and not auslan and config.get("vocabulary", 0):
-        calibrated = f"{calibrated}_{PROTOCOL}"
-    open_set = None
-    if path.stem == calibrated:
-        cohort = path.with_name(f"{path.stem}.cohort.npy")
-        if cohort.is_file() and "open_set.normalised_threshold" in metrics:
-            top_k = int(metrics.get("open_set.cohort_top_k", TOP_K))
-            open_set = OpenSet(float(metrics["open_set.normalised_threshold"]),
-                               CohortNorm.load(cohort, top_k))
-        elif "open_set.threshold" in metrics:
-            open_set = OpenSet(float(metrics["open_set.threshold"]))
+    cohort, open_set = path.with_name(f"{path.stem}.cohort.npy"), None
+    if cohort.is_file() and "open_set.normalised_threshold" in metrics:
+        top_k = int(metrics.get("open_set.cohort_top_k", TOP_K))
+        open_set = OpenSet(float(metrics["open_set.normalised_threshold"]),
+                           CohortNorm.load(cohort, top_k))
     return RunCheckpoint(reading, open_set, spec if isinstance(spec, dict) else None)

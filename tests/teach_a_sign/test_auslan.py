@@ -155,9 +155,12 @@ def test_a_run_a_library_cannot_read_as_it_did_is_refused(auslan_run, tmp_path,
     (copy / "results.json").write_text(json.dumps(results))
     assert _teach(tmp_path / "r.db", demo, copy / "models" / "cnn.safetensors") == 2
     assert "no auslan.palm_reference.x … .w metrics" in capsys.readouterr().err
-    (copy / "models" / "cnn.cohort.npy").write_bytes(b"not numpy")
     results["metrics"] = json.loads((run / "results.json").read_text())["metrics"]
     (copy / "results.json").write_text(json.dumps(results))
+    (copy / "models" / "cnn.cohort.npy").unlink()  # a checkpoint the run kept no open set for
+    assert _teach(tmp_path / "t.db", demo, copy / "models" / "cnn.safetensors") == 2
+    assert "give --threshold" in capsys.readouterr().err
+    (copy / "models" / "cnn.cohort.npy").write_bytes(b"not numpy")
     assert _teach(tmp_path / "c.db", demo, copy / "models" / "cnn.safetensors") == 2
     assert "cnn.cohort.npy: not a cohort of embeddings" in capsys.readouterr().err
     (copy / "results.json").write_text("{")
