@@ -108,7 +108,7 @@ class TeachScreen(Screen):
         if self.query_one("#source", Select).value == "file":
             path = self.query_one("#path", Input).value.strip()
             if not path:
-                raise UserError("type the path of a BVH demonstration")
+                raise UserError("type the path of a glove file (BVH, live:…, or an Auslan .tsd)")
             return ts.DemoSource(path=path)
         try:
             performer = int(self.query_one("#performer", Input).value)
@@ -126,6 +126,10 @@ class TeachScreen(Screen):
             self.query_one("#path", Input).disabled = synthetic
         elif event.select.id == "sign":
             self.query_one("#name", Input).value = str(event.value)
+
+    def on_input_changed(self, event: Input.Changed) -> None:
+        if event.input.id == "library":  # the subtitle shows the library the form names
+            self._refresh_taught(say_errors=False)  # not a red line per keystroke
 
     def on_button_pressed(self, event: Button.Pressed) -> None:
         {"teach": self.action_teach, "recognise": self.action_recognise,
@@ -188,15 +192,18 @@ class TeachScreen(Screen):
         self.actions.append({"action": action, "result": f"error: {message}"})
         self._say(f"{action}: {message}", style="red")
         self.notify(message, title=f"{action} failed", severity="error", timeout=8)
+        self._refresh_taught()  # a step can fail after the library changed (its embedder)
 
     def _say(self, text: str, style: str = "") -> None:
         self.query_one("#teach-log", RichLog).write(Text(text, style=style))
 
-    def _refresh_taught(self) -> None:
+    def _refresh_taught(self, say_errors: bool = True) -> None:
         try:
             names = ts.taught_signs(self._config())
         except UserError as exc:
-            self._say(str(exc), style="red")
+            self.sub_title = "library: cannot be read"
+            if say_errors:
+                self._say(str(exc), style="red")
             return
         self.sub_title = f"library: {len(names)} sign(s)" + (
             f" — {', '.join(names)}" if names else "")

@@ -51,6 +51,7 @@ async def test_teach_recognise_and_watch_the_robot_imitate(app, library, runs_di
         await pilot.press("ctrl+t")
         await wait_until(pilot, lambda: not screen.busy and screen.actions, timeout=120)
         assert screen.actions[-1]["result"].startswith("taught 'Black' (1 example)")
+        assert screen.sub_title == "library: 1 sign(s) — Black"
         screen.query_one("#take", Input).value = "2"  # another take of the same sign
         await pilot.press("ctrl+r")
         await wait_until(pilot, lambda: not screen.busy and len(screen.actions) == 2,
@@ -69,7 +70,7 @@ async def test_teach_recognise_and_watch_the_robot_imitate(app, library, runs_di
     assert list((run_dir / "frames").glob("saved-01-Black.png"))
 
 
-async def test_bad_input_is_a_notification_not_a_crash(app, tmp_path):
+async def test_bad_input_is_a_notification_not_a_crash(app, library, tmp_path):
     async with app.run_test(size=(80, 24)) as pilot:
         screen = await open_teach(app, pilot, tmp_path / "none.db")
         await pilot.press("ctrl+r")  # no library yet
@@ -88,3 +89,15 @@ async def test_bad_input_is_a_notification_not_a_crash(app, tmp_path):
         assert any("whole numbers" in m for m in messages)
         assert "missing.bvh" in screen.actions[-1]["result"]
         assert app.screen is screen
+        # the subtitle follows the library path as it is typed, without a red line a key
+        screen.query_one("#library", Input).value = str(library)
+        await pilot.pause()
+        assert screen.sub_title == "library: 0 sign(s)"
+        lines = len(screen.query_one("#teach-log").lines)
+        screen.query_one("#library", Input).value = str(tmp_path / "missing.bvh")
+        damaged = tmp_path / "damaged.db"
+        damaged.write_text("not a library")
+        screen.query_one("#library", Input).value = str(damaged)
+        await pilot.pause()
+        assert screen.sub_title == "library: cannot be read"
+        assert len(screen.query_one("#teach-log").lines) == lines
