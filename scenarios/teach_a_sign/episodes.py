@@ -6,13 +6,15 @@ Auslan fold's, a quarter of the classes), so every sign taught and asked is one 
 network never trained on, as a user's will be; a leave-one-class-out fold holds out one,
 and then every sign is used, the first teacher starting with that one. Every
 person in turn is the teacher: they teach `episodes` signs once each into a fresh library,
-every other person's demonstration of those signs is recognised, and every sign not
-taught, shown by everybody, must come out `unknown`. One teacher with three signs gives
-15 taught queries — one miss moves the rate by 7 points and the figure says more about
-which three signs were drawn than about the embedder — so each teacher draws their own
-signs and the rates pool every library. The first teacher's signs are the robot's: it
-performs each (frames, hand position and orientation error); the first is also played on
-another registered engine and the two engines' joint trajectories compared (parity).
+every take of those signs by every other person is recognised, and every take of every
+sign not taught, by everybody, must come out `unknown`. One teacher with three signs gives
+15 taught queries a take — one miss moves the rate by 7 points and the figure says more
+about which three signs were drawn than about the embedder — so each teacher draws their
+own signs and the rates pool every library, and every take is asked, not only each
+person's first (three times the queries at the cost of a lookup each). The first
+teacher's signs are the robot's: it performs each (frames, hand position and orientation
+error); the first is also played on another registered engine and the two engines' joint
+trajectories compared (parity).
 The libraries normalise their one-shot scores against a cohort of what the network
 trained on (`recognizers.score_norm`), as the ones `hri teach` starts do; the same lessons
 cut on plain distances are scored beside them (`episodes.plain.*`). Beside the rates at the
@@ -54,12 +56,9 @@ def _first_by(demos: Demos, name: str, who: str) -> int | None:
 
 
 def _shown_by(demos: Demos, name: str, skip: str | None) -> list[int]:
-    """One demonstration of `name` by every person but `skip` (the teacher)."""
-    firsts: dict[str, int] = {}
-    for i in np.flatnonzero(demos.labels == name):
-        if demos.groups[i] != skip:
-            firsts.setdefault(str(demos.groups[i]), int(i))
-    return list(firsts.values())
+    """Every demonstration of `name` by every person but `skip` (the teacher)."""
+    others = demos.groups != skip if skip is not None else True
+    return [int(i) for i in np.flatnonzero((demos.labels == name) & others)]
 
 
 def draw_lessons(demos: Demos, count: int, first: list[str], seed: int
@@ -141,7 +140,7 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
             for j, (name, i) in enumerate(taught.items()):
                 if k == 0:  # the robot's teacher: the full teach path, then it performs
                     done = teach(library, model, name, _track(demos, i), f"demo {i}",
-                                 config.robot)
+                                 config.robot, image=demos.images[i])
                     pos_errors.append(done.imitation.position_error_m)
                     rot_errors.append(done.imitation.orientation_error_deg)
                     imitation.append({"sign": name, "by": who, "hand_position_error_m":

@@ -83,8 +83,11 @@ class Taught:
 
 
 def teach(library: SignLibrary, model: Embedder, name: str, track: HandTrack,
-          source: str, robot_name: str = "rasa", mode: str = "add") -> Taught:
-    image = state_image(track.series)
+          source: str, robot_name: str = "rasa", mode: str = "add",
+          image: np.ndarray | None = None) -> Taught:
+    """Embed `track` (or `image`, the state image the embedder reads when it is not the
+    track's own: a run's velocity images), store it and the robot's imitation of it."""
+    image = state_image(track.channels) if image is None else image
     embedding = model.transform(image[None])[0]
     imitation = imitate(track, robot_name)
     traj = imitation.trajectory
@@ -94,7 +97,7 @@ def teach(library: SignLibrary, model: Embedder, name: str, track: HandTrack,
 
 
 def recognize(library: SignLibrary, model: Embedder, track: HandTrack) -> Match:
-    return library.recognize(model.transform(state_image(track.series)[None])[0])
+    return library.recognize(model.transform(state_image(track.channels)[None])[0])
 
 
 def stored_trajectory(library: SignLibrary, name: str) -> Trajectory:

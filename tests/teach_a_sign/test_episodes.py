@@ -52,11 +52,13 @@ def test_queries_show_taught_signs_by_others_and_untaught_ones_by_everybody() ->
         rows = _queries(library, embeddings, demos, "P1", taught, ["C", "D"])
     known = [r for r in rows if not r["taught"].startswith("(")]
     unknown = [r for r in rows if r["taught"].startswith("(")]
+    # every take by the others, none of the teacher's own
     assert sorted((r["taught"], r["shown_by"]) for r in known) == [
-        ("A", "P2"), ("A", "P3"), ("B", "P2"), ("B", "P3")]
+        ("A", "P2"), ("A", "P2"), ("A", "P3"), ("A", "P3"),
+        ("B", "P2"), ("B", "P2"), ("B", "P3"), ("B", "P3")]
     assert all(r["recognised"] == r["taught"] for r in known)
-    # C by all three, D by the two who showed it; all far from A and B → unknown
-    assert len(unknown) == 5 and all(r["recognised"] == "unknown" for r in unknown)
+    # every take of C by all three, of D by the two who showed it; far from A and B
+    assert len(unknown) == 10 and all(r["recognised"] == "unknown" for r in unknown)
     assert {r["teacher"] for r in rows} == {"P1"}
 
 
