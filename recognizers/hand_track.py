@@ -35,12 +35,21 @@ REQUIRED_JOINTS = ("RightArm", "RightHand")
 @dataclass(frozen=True)
 class HandTrack:
     """`series` is frames × 12 (CHANNELS); `fps` its frame rate; `handedness` 'right'/'left';
-    `arm_length` the shoulder→wrist length in the location's units (None if unknown)."""
+    `arm_length` the shoulder→wrist length in the location's units (None if unknown);
+    `other` the other glove's frames × 12 when both hands were read (recognised, not
+    imitated: the robot imitates one arm)."""
 
     series: np.ndarray
     fps: float
     handedness: str = "right"
     arm_length: float | None = None
+    other: np.ndarray | None = None
+
+    @property
+    def channels(self) -> np.ndarray:
+        """What a state image is made of: this hand's channels, then the other glove's."""
+        return self.series if self.other is None else np.concatenate(
+            [self.series, self.other], axis=1)
 
     @property
     def location(self) -> np.ndarray:
@@ -58,7 +67,8 @@ class HandTrack:
         return len(self.series)
 
     def cut(self, start: int, end: int) -> HandTrack:
-        return HandTrack(self.series[start:end], self.fps, self.handedness, self.arm_length)
+        return HandTrack(self.series[start:end], self.fps, self.handedness, self.arm_length,
+                         None if self.other is None else self.other[start:end])
 
 
 #: hand rotation (body frame) the hemisphere of every demonstration is chosen against:
@@ -113,20 +123,30 @@ def track_from_bvh(motion: BvhMotion) -> HandTrack:
 
 
 def auslan_rotation(rec: AuslanRecording, hand: str = "right") -> Rotation:
-    side = rec.right if hand == "right" else rec.left
+    side = rec.left if hand == "left" else rec.right
     return Rotation.from_euler("ZYX", side.yaw_pitch_roll, degrees=False)
 
 
 def track_from_auslan(rec: AuslanRecording, hand: str = "right",
-                      reference: np.ndarray | None = None) -> HandTrack:
+                      reference: np.ndarray | None = None,
+                      other_reference: np.ndarray | None = None) -> HandTrack:
     """Auslan glove → the same channels: tracker position (metres, not height-normalised:
     one signer), roll/pitch/yaw as a quaternion, the five bends as flexions.
 
     The tracker's axes are not the body frame, so the quaternion hemisphere is fixed
-    against `reference` (pass the data set's mean rotation; identity if None).
+    against `reference` (pass the data set's mean rotation; identity if None). `hand`
+    "both" reads the right glove as the hand and the left as `other`, its hemisphere fixed
+    against `other_reference` (the left hand's mean rotation).
     """
-    side = rec.right if hand == "right" else rec.left
+    side = "right" if hand == "both" else hand
+    series = _auslan_channels(rec, side, reference)
+    other = _auslan_channels(rec, "left", other_reference) if hand == "both" else None
+    return HandTrack(series, rec.fps, side, other=other)
+
+
+def _auslan_channels(rec: AuslanRecording, hand: str, reference: np.ndarray | None
+                     ) -> np.ndarray:
+    glove = rec.left if hand == "left" else rec.right
     ref = np.array([0.0, 0, 0, 1]) if reference is None else reference
     quaternion = continuous_quaternions(auslan_rotation(rec, hand).as_quat(), ref)
-    return HandTrack(np.concatenate([side.position, quaternion, side.bends], axis=1),
-                     rec.fps, hand)
+    return np.concatenate([glove.position, quaternion, glove.bends], axis=1)

@@ -73,13 +73,18 @@ def warm_up() -> None:
     torch.optim.SGD([torch.zeros(1, requires_grad=True)], lr=0.1)
 
 
-def as_images(X: np.ndarray) -> np.ndarray:
-    """Accept (n, 12, 50) or flattened (n, 600) state images; return (n, 12, 50) float32."""
+def as_images(X: np.ndarray, rows: int | None = None) -> np.ndarray:
+    """Accept (n, 12k, 50) state images — one hand's 12 rows, or k gloves' stacked — or a
+    flattened one hand's (n, 600); return them float32. `rows`: what the net was fitted on."""
     X = np.asarray(X, dtype=np.float32)
-    if X.ndim == 2 and X.shape[1] == ROWS * COLUMNS:
-        X = X.reshape(len(X), ROWS, COLUMNS)
-    if X.ndim != 3 or X.shape[1:] != (ROWS, COLUMNS):
-        raise UserError(f"expected state images of shape (n, {ROWS}, {COLUMNS}), got {X.shape}")
+    if X.ndim == 2 and X.shape[1] == (rows or ROWS) * COLUMNS:
+        X = X.reshape(len(X), rows or ROWS, COLUMNS)
+    if X.ndim != 3 or X.shape[2] != COLUMNS or X.shape[1] % ROWS or not X.shape[1]:
+        raise UserError(f"expected state images of shape (n, {ROWS}, {COLUMNS}) (or {ROWS} "
+                        f"rows a glove), got {X.shape}")
+    if rows is not None and X.shape[1] != rows:
+        raise UserError(f"state images of {X.shape[1]} rows for an embedder trained on "
+                        f"{rows} ({rows // ROWS} glove(s))")
     if not np.isfinite(X).all():
         raise UserError("state images contain NaN or infinite values")
     return X
@@ -167,7 +172,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
             except ValueError:  # too few items per class to stratify
                 X, X_val, y, y_val = train_test_split(
                     X, y, test_size=self.validation_fraction, random_state=self.seed)
-        X_val, y_val = as_images(X_val), np.asarray(y_val)
+        X_val, y_val = as_images(X_val, X.shape[1]), np.asarray(y_val)
         names, counts = np.unique(y, return_counts=True)
         if len(names) < 2:
             raise UserError("triplet training needs at least two classes")
@@ -176,6 +181,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         torch.manual_seed(self.seed)
         rng = np.random.default_rng(self.seed)
         self.classes_ = np.unique(y)
+        self.rows_ = X.shape[1]
         inputs = self._inputs(X)
         self.mean_ = inputs.mean(axis=(0, 2)).astype(np.float32)
         self.std_ = (inputs.std(axis=(0, 2)) + 1e-3).astype(np.float32)
@@ -246,7 +252,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         epoch takes 0.83× the time of the default layout in float32 and 0.67× in bfloat16,
         embedding 380 images 0.51× (`benchmarks/teach_a_sign.py`); results agree with the
         default layout to ~1e-7 and are bit-identical run to run."""
-        rows = ROWS * (2 if self.derivatives else 1)
+        rows = self.rows_ * (2 if self.derivatives else 1)
         return StateImageNet(self.width, self.embedding_dim, rows).to(
             memory_format=torch.channels_last)
 
@@ -324,7 +330,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
     def transform(self, X: np.ndarray) -> np.ndarray:
         """State images → embeddings (n × embedding_dim)."""
         self._check_fitted()
-        return self._embed(self._tensor(as_images(X)))
+        return self._embed(self._tensor(as_images(X, self.rows_)))
 
     def pairwise(self, X: np.ndarray, Y: np.ndarray | None = None) -> np.ndarray:
         """d(x, y) of Eq. 2 between the embeddings of every X and every Y."""
@@ -369,6 +375,8 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
             params = json.loads(header.get("__metadata__", {}).get("params", "{}"))
             state = load(data)
             model = cls(**params)
+            # the input statistics have a row per input row: one glove's 12 or more
+            model.rows_ = len(state["input.mean"]) // (2 if model.derivatives else 1)
         except Exception as exc:  # any decoding failure means a bad file
             raise UserError(f"{source}: not a teach-a-sign checkpoint ({exc})") from None
         model.model_ = model._network()

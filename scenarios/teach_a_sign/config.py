@@ -29,8 +29,9 @@ class TeachASignConfig:
     dataset: str = setting("synthetic", "synthetic glove performers or the real Auslan "
                            "recordings", "data", choices=("synthetic", "auslan"))
     data_dir: str = setting("", "folder holding auslan/ (empty: HRI_DATA_DIR)", "data")
-    hand: str = setting("right", "which glove of the Auslan recordings", "data",
-                        choices=("right", "left"))
+    hand: str = setting("right", "which glove of the Auslan recordings (both: the two "
+                        "gloves' 24 rows in each state image; the robot imitates the right)",
+                        "data", choices=("right", "left", "both"))
     drift: str = setting("none", "day-to-day drift correction of the Auslan recordings "
                          "(session: each session's tracker offset, rotation and bend gain "
                          "against its own statistics)", "data", choices=("none", "session"))
@@ -112,14 +113,15 @@ PAPER = {"performers": 12, "repeats": 3, "folds": 16, "rounds": 1000, "eval_repe
 #: fields a run on the Auslan recordings does not read
 SYNTHETIC_ONLY = ("performers", "vocabulary", "folds", "strict_folds", "performer_folds",
                   "episode_bound")
-# the real glove across days: quick's budget with the width 95 real classes need and one
-# drifted copy of each training demonstration (cross-session 4-way 0.97, 16-way 0.92);
-# without the rates of change, which double an epoch's cost and add 0.4 points on Auslan
+# the real glove across days: quick's budget with the width 95 real classes need, one
+# drifted copy of each training demonstration and both gloves (many Auslan signs are
+# two-handed: the left glove's rows add 1-3 points at 16-way on every fold); without the
+# rates of change, which double an epoch's cost and add 0.4 points on Auslan
 AUSLAN = {**{k: v for k, v in QUICK.items() if k not in SYNTHETIC_ONLY}, "dataset": "auslan",
-          "embedder.width": 16, "augment": 1, "embedder.derivatives": False}
+          "embedder.width": 16, "augment": 1, "embedder.derivatives": False, "hand": "both"}
 PRESETS = {"quick": QUICK, "paper": PAPER, "auslan": AUSLAN}
 PRESET_HELP = {"quick": "6 performers, 4 folds, a width-8 CNN on state images and their "
                          "rates of change for 40 epochs: minutes",
                "paper": "the paper's budget (16 folds, 200 epochs, SGD 0.001): hours",
-               "auslan": "the Auslan recordings, a width-16 CNN, one drifted copy per "
-                         "training demonstration: holds across days (about 3 minutes)"}
+               "auslan": "the Auslan recordings, both gloves, a width-16 CNN, one drifted "
+                         "copy per training demonstration: holds across days (minutes)"}

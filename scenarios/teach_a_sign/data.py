@@ -29,6 +29,8 @@ SEGMENT_TOLERANCE_S = 0.2
 #: the metrics (`<name>.x` … `.w`) that record the rotation an Auslan run's palm
 #: quaternions were signed against (`auslan_demos`)
 REFERENCE_METRIC = "auslan.palm_reference"
+#: the left glove's, when a run reads both hands
+OTHER_REFERENCE_METRIC = "auslan.other_palm_reference"
 
 
 @dataclass
@@ -42,9 +44,11 @@ class Demos:
     fps: float
     stats: dict[str, float] = field(default_factory=dict)
     arm_length: float | None = None  # shoulder→wrist in location units (None: Auslan)
-    #: the hand's positions, where `series` (and the images) carry its velocity instead
-    #: (`with_velocity`): what a robot imitates. None: `series` are the positions
+    #: what a robot imitates (the hand's 12 channels, with positions) where `series` (and
+    #: the images) hold something else: the velocity in their place (`with_velocity`), or
+    #: the other glove's channels beside them (both hands). None: `series` is it
     positions: list[np.ndarray] | None = None
+    velocity: bool = False  # `series` carry velocity in place of position
 
     @property
     def classes(self) -> list[str]:
@@ -58,18 +62,20 @@ class Demos:
         return Demos(self.labels[idx], self.groups[idx], self.images[idx],
                      [self.series[i] for i in idx], self.fps, dict(self.stats),
                      self.arm_length,
-                     None if self.positions is None else [self.positions[i] for i in idx])
+                     None if self.positions is None else [self.positions[i] for i in idx],
+                     self.velocity)
 
     def with_velocity(self) -> Demos:
         """Every recognizer's input (series and state images) with the hand's velocity in
         place of its position (`recognizers.drift.velocity_series`): no tracker origin to
         drift, and a sign's movement (a shake, a twist) stands out from where it is made.
         The positions stay in `positions` for imitation."""
-        if self.positions is not None:
+        if self.velocity:
             return self
         series = [velocity_series(s, self.fps) for s in self.series]
         return Demos(self.labels, self.groups, np.stack([state_image(s) for s in series]),
-                     series, self.fps, dict(self.stats), self.arm_length, self.series)
+                     series, self.fps, dict(self.stats), self.arm_length,
+                     self.positions if self.positions is not None else self.series, True)
 
     def imitation_series(self, i: int) -> np.ndarray:
         """Demonstration `i` as a robot imitates it: positions, whatever `series` holds."""
@@ -78,9 +84,11 @@ class Demos:
 
 def _pack(tracks: list[HandTrack], labels: list[str], groups: list[str], fps: float,
           stats: dict[str, float]) -> Demos:
+    both = tracks[0].other is not None  # two gloves: recognised together, one imitated
     return Demos(np.asarray(labels), np.asarray(groups),
-                 np.stack([state_image(t.series) for t in tracks]),
-                 [t.series for t in tracks], fps, stats, tracks[0].arm_length)
+                 np.stack([state_image(t.channels) for t in tracks]),
+                 [t.channels for t in tracks], fps, stats, tracks[0].arm_length,
+                 [t.series for t in tracks] if both else None)
 
 
 def synthetic_demos(performers: int = 12, repeats: int = 3, seed: int = 0,
@@ -134,21 +142,29 @@ def auslan_demos(data_dir: str, hand: str = "right", signs: tuple[str, ...] | No
                  drift: str = "none", velocity: bool = False) -> Demos:
     """Every Auslan recording as a demonstration; `groups` is the session (tctoddS). The
     palm quaternions' sign is chosen against the recordings' mean rotation, recorded in
-    `stats` (`REFERENCE_METRIC`.x … .w) so a library can read new recordings the same way.
+    `stats` (`REFERENCE_METRIC`.x … .w; with `hand` "both" the left glove's too, as
+    `OTHER_REFERENCE_METRIC`) so a library can read new recordings the same way.
     `drift="session"` corrects each session's tracker offset, rotation and bend gain
     against its own statistics, `velocity` puts the hand's velocity in place of its
     position (`recognizers.drift`)."""
     recordings = load_auslan(data_dir, signs=signs)
-    mean = Rotation.concatenate([auslan_rotation(r, hand) for r in recordings]).mean()
-    tracks = [track_from_auslan(r, hand, mean.as_quat()) for r in recordings]
+    means = {side: Rotation.concatenate([auslan_rotation(r, side) for r in recordings]
+                                        ).mean().as_quat()
+             for side in (("right", "left") if hand == "both" else (hand,))}
+    reference, other = means.get("right" if hand == "both" else hand), means.get("left")
+    tracks = [track_from_auslan(r, hand, reference, other) for r in recordings]
     if drift == "session":
-        fixed = normalise_sessions([t.series for t in tracks],
-                                   np.array([r.session for r in recordings]))
-        tracks = [HandTrack(f, t.fps, t.handedness, t.arm_length)
+        sessions = np.array([r.session for r in recordings])
+        fixed = normalise_sessions([t.channels for t in tracks], sessions)
+        tracks = [HandTrack(f[:, :12], t.fps, t.handedness, t.arm_length,
+                            f[:, 12:] if t.other is not None else None)
                   for f, t in zip(fixed, tracks, strict=True)]
-    reference = zip("xyzw", mean.as_quat(), strict=True)
     stats = {"demos.kept": float(len(recordings))} | {
-        f"{REFERENCE_METRIC}.{axis}": float(v) for axis, v in reference}
+        f"{REFERENCE_METRIC}.{axis}": float(v) for axis, v in zip("xyzw", reference,
+                                                                 strict=True)}
+    if hand == "both":
+        stats |= {f"{OTHER_REFERENCE_METRIC}.{axis}": float(v)
+                  for axis, v in zip("xyzw", other, strict=True)}
     demos = _pack(tracks, [r.sign for r in recordings], [r.session for r in recordings],
                   recordings[0].fps, stats)
     return demos.with_velocity() if velocity else demos

@@ -23,7 +23,7 @@ import numpy as np
 from common.errors import UserError
 from recognizers.hand_track import HandTrack, track_from_auslan
 from recognizers.score_norm import TOP_K, CohortNorm
-from scenarios.teach_a_sign.data import REFERENCE_METRIC
+from scenarios.teach_a_sign.data import OTHER_REFERENCE_METRIC, REFERENCE_METRIC
 from scenarios.teach_a_sign.library import SignLibrary
 from scenarios.teach_a_sign.unseen import OpenSet
 from sensors.auslan import read_tsd
@@ -32,7 +32,8 @@ from sensors.auslan import read_tsd
 @dataclass(frozen=True)
 class GloveReading:
     """`glove` "neuron" (BVH files, live gloves) or "auslan" (`.tsd` files, `hand`'s
-    glove, palm quaternions signed against `reference`, x y z w)."""
+    glove, palm quaternions signed against `reference`, x y z w; `hand` "both": the right
+    glove's and the left's, eight numbers)."""
 
     glove: str = "neuron"
     hand: str = "right"
@@ -53,8 +54,10 @@ class GloveReading:
         return cls(kept["glove"], kept["hand"], None if reference is None else tuple(reference))
 
     def describe(self) -> str:
-        return (f"Auslan recordings (.tsd, the {self.hand} hand)"
-                if self.glove == "auslan" else "the Neuron glove (BVH files, live gloves)")
+        if self.glove != "auslan":
+            return "the Neuron glove (BVH files, live gloves)"
+        hands = "both hands" if self.hand == "both" else f"the {self.hand} hand"
+        return f"Auslan recordings (.tsd, {hands})"
 
     def check(self, path: str | Path) -> None:
         """Refuse a file of the other glove, naming it and what to do instead."""
@@ -73,7 +76,9 @@ class GloveReading:
 
     def read_auslan(self, path: str | Path) -> HandTrack:
         """A `.tsd` file as one demonstration (a recording holds one sign)."""
-        return track_from_auslan(read_tsd(path), self.hand, np.asarray(self.reference))
+        reference = np.asarray(self.reference)
+        return track_from_auslan(read_tsd(path), self.hand, reference[:4],
+                                 reference[4:] if self.hand == "both" else None)
 
 
 NEURON = GloveReading()
@@ -128,12 +133,14 @@ def run_checkpoint(path: str | Path) -> RunCheckpoint:
     auslan = config.get("dataset") == "auslan"
     reading = NEURON
     if auslan:
-        keys = [f"{REFERENCE_METRIC}.{axis}" for axis in "xyzw"]
-        if any(k not in metrics for k in keys):
-            raise UserError(f"{results}: no {REFERENCE_METRIC}.x … .w metrics (a run from "
-                            "before they were recorded): run it again")
-        reading = GloveReading("auslan", str(config.get("hand", "right")),
-                               tuple(float(metrics[k]) for k in keys))
+        hand = str(config.get("hand", "right"))
+        names = [REFERENCE_METRIC] + ([OTHER_REFERENCE_METRIC] if hand == "both" else [])
+        keys = [f"{name}.{axis}" for name in names for axis in "xyzw"]
+        missing = [k for k in keys if k not in metrics]
+        if missing:
+            raise UserError(f"{results}: no {missing[0].rsplit('.', 1)[0]}.x … .w metrics "
+                            "(a run from before they were recorded): run it again")
+        reading = GloveReading("auslan", hand, tuple(float(metrics[k]) for k in keys))
     spec = config.get("embedder")
     cohort, open_set = path.with_name(f"{path.stem}.cohort.npy"), None
     if cohort.is_file() and "open_set.normalised_threshold" in metrics:

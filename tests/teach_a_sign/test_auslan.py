@@ -86,21 +86,62 @@ def test_too_few_signs_for_the_class_disjoint_folds_is_refused(tmp_path) -> None
         scenario.execute(config, Recorder())
 
 
-@pytest.fixture(scope="module")
-def auslan_run(tmp_path_factory):
+def _tiny_run(root, hand: str = "right"):
     """A tiny teach-a-sign run on four random-glove signs over two sessions, as
     `hri run` writes it (its checkpoint, config and metrics)."""
-    root = tmp_path_factory.mktemp("auslan")
     for session in ("tctodd1", "tctodd2"):
         _write_session(root / "auslan" / session, ("cold", "hot", "wet", "dry"), takes=3)
     assert main(["run", "teach-a-sign", "--runs-dir", str(root / "runs"), "--executor",
                  "serial", "--set", "dataset=auslan", "--set", f"data_dir={root}",
+                 "--set", f"hand={hand}",
                  "--set", "auslan_folds=2", "--set", "rounds=20", "--set", "eval_repeats=1",
                  "--set", "episodes=1", "--set", "embedder.width=4", "--set",
                  "embedder.max_epochs=2", "--set", "frame_width=32", "--set",
                  "frame_height=24"]) == 0
     (run,) = (root / "runs").iterdir()
     return root, run
+
+
+@pytest.fixture(scope="module")
+def auslan_run(tmp_path_factory):
+    return _tiny_run(tmp_path_factory.mktemp("auslan"))
+
+
+def test_both_gloves_are_read_recognised_together_and_kept_by_the_library(
+        tmp_path, capsys) -> None:
+    """`hand=both`: two signs whose right hands are the same take apart only by the left
+    glove; a run on both gloves keeps both palm references, and a library made from it
+    reads both gloves of a new file."""
+    from scenarios.teach_a_sign.data import OTHER_REFERENCE_METRIC, REFERENCE_METRIC
+
+    _write_session(tmp_path / "auslan" / "tctodd1", ("cold",), takes=1)
+    cold = (tmp_path / "auslan" / "tctodd1" / "cold-1.tsd").read_text().splitlines()
+    hot = []
+    for line in cold:
+        values = line.split("\t")  # left hand first (11 numbers), then the right
+        hot.append("\t".join([f"{1 - float(v):.4f}" for v in values[:11]] + values[11:]))
+    (tmp_path / "auslan" / "tctodd1" / "hot-1.tsd").write_text("\n".join(hot) + "\n")
+    right = auslan_demos(str(tmp_path))
+    both = auslan_demos(str(tmp_path), hand="both")
+    assert right.images.shape == (2, 12, 50) and both.images.shape == (2, 24, 50)
+    np.testing.assert_array_equal(right.images[0], right.images[1])  # one right hand
+    assert not np.allclose(both.images[0], both.images[1])  # the left tells them apart
+    np.testing.assert_array_equal(both.images[:, :12], right.images)
+    assert {f"{REFERENCE_METRIC}.w", f"{OTHER_REFERENCE_METRIC}.w"} <= set(both.stats)
+    assert len(both.positions[0][0]) == 12  # the robot imitates the right hand
+    root, run = _tiny_run(tmp_path / "run", hand="both")
+    lib, demo = tmp_path / "both.db", root / "auslan" / "tctodd1" / "cold-1.tsd"
+    assert _teach(lib, demo, run / "models" / "cnn.safetensors") == 0
+    reading = json.loads(dict(sqlite3.connect(lib).execute("SELECT key, value FROM meta")
+                              )["reading"])
+    metrics = json.loads((run / "results.json").read_text())["metrics"]
+    assert reading["hand"] == "both" and reading["reference"] == [
+        metrics[f"{name}.{a}"] for name in (REFERENCE_METRIC, OTHER_REFERENCE_METRIC)
+        for a in "xyzw"]
+    capsys.readouterr()
+    assert main(["--json", "recognize", "--demo", str(demo), "--library", str(lib)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["sign"] == "cold" and out["distance"] < 1e-4
 
 
 def _teach(lib, demo, model=None) -> int:

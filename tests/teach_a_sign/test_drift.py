@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from scipy.spatial.transform import Rotation
 
+from common.errors import UserError
 from recognizers.drift import augment_images, normalise_sessions, velocity_series
 from recognizers.hand_track import continuous_quaternions
 from recognizers.state_image import state_image
@@ -77,3 +79,59 @@ def test_velocity_demos_keep_the_positions_for_imitation_and_ignore_the_origin()
     assert fast.imitation_series(2) is series[2] and demos.imitation_series(2) is series[2]
     part = fast.subset(np.array([False, True, True]))
     assert part.imitation_series(0) is series[1] and part.with_velocity() is part
+
+
+def test_two_gloves_drift_together_and_each_is_normalised_and_differentiated() -> None:
+    """A two-glove series (24 channels) is the two gloves side by side: augmentation moves
+    both with one tracker offset and rotation (one transmitter), a bend gain each; session
+    normalisation and velocity treat each glove as a glove of its own."""
+    rng = np.random.default_rng(3)
+    right, left = _series(rng), _series(rng)
+    both = np.hstack([right, left])
+    image = state_image(both)
+    assert image.shape == (24, 50)
+    np.testing.assert_array_equal(image[12:], state_image(left))
+    same = np.stack([np.vstack([state_image(right)] * 2)] * 4)  # both gloves alike
+    X, _ = augment_images(same, np.arange(4), 1, np.random.default_rng(0))
+    np.testing.assert_allclose(X[4:, :7], X[4:, 12:19], atol=1e-6)  # one tracker's drift
+    assert not np.allclose(X[4:, 7:12], X[4:, 19:24])  # each glove its own bend gain
+    np.testing.assert_array_equal(velocity_series(both, 100.0)[:, 12:],
+                                  velocity_series(left, 100.0))
+    day1 = [np.hstack([_series(rng), _series(rng)]) for _ in range(6)]
+    turn = Rotation.from_rotvec([0.0, 0.0, 0.2])
+    day2 = [np.hstack([_drifted(s[:, :12], np.array([0.1, -0.05, 0.03]), turn, np.full(5, 1.3)),
+                       _drifted(s[:, 12:], np.array([0.1, -0.05, 0.03]), turn, np.full(5, 0.8))])
+            for s in day1]
+    fixed = normalise_sessions(day1 + day2, np.array(["d1"] * 6 + ["d2"] * 6))
+    before = np.mean([np.abs(a - b).mean() for a, b in zip(day1, day2, strict=True)])
+    after = np.mean([np.abs(a - b).mean() for a, b in zip(fixed[:6], fixed[6:], strict=True)])
+    assert fixed[0].shape == (40, 24) and after < 0.05 * before
+    with pytest.raises(UserError, match="frames × 12 channels"):
+        state_image(both[:, :13])
+
+
+def test_a_velocity_runs_teacher_is_embedded_from_the_images_its_network_reads() -> None:
+    """The episodes' robot teacher goes the full teach path with the track the robot
+    imitates (positions); what is embedded is the state image the network reads (the
+    velocity), as every other library of the run embeds it."""
+    from recognizers.hand_track import HandTrack
+    from recognizers.triplet_cnn import TripletCNN
+    from scenarios.teach_a_sign.data import Demos
+    from scenarios.teach_a_sign.lfd import teach
+    from scenarios.teach_a_sign.library import SignLibrary
+
+    rng = np.random.default_rng(4)
+    series = [_series(rng) for _ in range(6)]
+    demos = Demos(np.array(list("aabbcc")), np.array(["P1", "P2"] * 3),
+                  np.stack([state_image(s) for s in series]), series, 60.0).with_velocity()
+    model = TripletCNN(width=4, embedding_dim=8, max_epochs=1, seed=0).fit(demos.images,
+                                                                           demos.labels)
+    track = HandTrack(demos.imitation_series(0), 60.0, "right", 0.6)
+    with SignLibrary(":memory:") as library:
+        library.set_model(None, 2.0, 8)
+        teach(library, model, "a", track, "demo 0", image=demos.images[0])
+        (stored,) = library.examples("a")
+    np.testing.assert_allclose(stored.embedding, model.transform(demos.images[:1])[0],
+                               atol=1e-6)
+    assert not np.allclose(stored.embedding, model.transform(
+        state_image(track.channels)[None])[0], atol=1e-3)  # the positions' image differs

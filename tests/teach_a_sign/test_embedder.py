@@ -212,3 +212,21 @@ def test_compiled_dtw_and_matrix_euclidean_equal_the_references() -> None:
     np.testing.assert_allclose(euclidean_distances(rows, rows[:7]), cdist(rows, rows[:7]),
                                rtol=1e-12, atol=1e-6)  # √rounding for identical rows
     assert np.all(np.diag(euclidean_distances(rows)) == 0)
+
+
+def test_two_gloves_rows_train_load_and_refuse_one_gloves_images(tmp_path) -> None:
+    """Two gloves' state images (24 rows) train a net of that input; the checkpoint knows
+    its rows (from its input statistics), and a one-glove image is refused by name."""
+    X, y = TripletCNN.example_data(1)
+    both = np.concatenate([X, X[::-1]], axis=1)
+    model = TripletCNN(width=4, max_epochs=2, learning_rate=0.05, derivatives=True).fit(both, y)
+    assert model.rows_ == 24 and model.mean_.shape == (48,)
+    loaded = TripletCNN.load(model.save(tmp_path / "cnn.safetensors"))
+    assert loaded.rows_ == 24
+    np.testing.assert_allclose(loaded.transform(both), model.transform(both), atol=1e-6)
+    with pytest.raises(UserError, match="12 rows for an embedder trained on 24"):
+        loaded.transform(X)
+    with pytest.raises(UserError, match="expected state images"):
+        as_images(np.zeros((2, 13, 50)))
+    assert TripletCNN.load(TripletCNN(width=4, max_epochs=1).fit(X, y).save(
+        tmp_path / "one.safetensors")).rows_ == 12
