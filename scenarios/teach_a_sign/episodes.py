@@ -103,7 +103,8 @@ def _queries(library: SignLibrary, embeddings: np.ndarray, demos: Demos, who: st
 def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
                  fold: Fold | None, result: Result, events: Events,
                  calibration: Demos | None = None,
-                 cohort_images: np.ndarray | None = None) -> tuple[list, OpenSet]:
+                 cohort_images: np.ndarray | None = None,
+                 open_sets: tuple[OpenSet, OpenSet] | None = None) -> tuple[list, OpenSet]:
     """Every person teaches `episodes` signs once each into a fresh library (see the
     module docstring): `episodes.recognised` is the share of the taught signs' queries
     recognised, `episodes.unknown_rejected` the share of the untaught signs' queries that
@@ -112,12 +113,17 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
     did not train on), else the fold's validation data. With `cohort_images` (what the
     network trained on) the libraries rank and cut S-norm scores against a cohort of
     them, as `hri teach`'s do, and `episodes.plain.*` are the same lessons cut on plain
-    distances beside them. Returns the lessons (`draw_lessons`, over the demonstrations
-    asked: `demos`, or its held-out signs' share), for scoring the same queries
-    otherwise, and the open set the libraries had."""
-    if calibration is None:
-        calibration = demos.subset(np.isin(np.arange(len(demos)), fold.val)
-                                   ) if fold is not None else demos
+    distances beside them. `open_sets` (plain, S-norm) are cuts calibrated elsewhere
+    (`unseen.transferred_open_sets`: on other folds' unseen signs), in place of either.
+    Returns the lessons (`draw_lessons`, over the demonstrations asked: `demos`, or its
+    held-out signs' share), for scoring the same queries otherwise, and the open set the
+    libraries had."""
+    if open_sets is None:
+        open_sets = _open_sets(model, demos, fold, calibration, cohort_images, config.seed)
+    plain, open_set = open_sets
+    result.metrics["open_set.threshold"] = plain.threshold
+    if open_set is not plain:
+        result.metrics["open_set.normalised_threshold"] = open_set.threshold
     asked = _unseen_signs(demos, fold, config.episodes)
     if asked is not demos:
         events.log(f"episodes: the {len(asked.classes)} signs the first fold's network "
@@ -125,13 +131,6 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
     demos = asked
     first = [fold.name] if fold is not None and fold.name in demos.classes else []
     lessons = draw_lessons(demos, config.episodes, first, config.seed)
-    cal = (model, calibration.images, calibration.labels, calibration.groups)
-    plain = OpenSet(open_set_threshold(*cal))
-    result.metrics["open_set.threshold"] = plain.threshold
-    open_set = plain
-    if cohort_images is not None:
-        open_set = cohort_open_set(model, cohort_images, *cal[1:], config.seed)
-        result.metrics["open_set.normalised_threshold"] = open_set.threshold
     embeddings = np.asarray(model.transform(demos.images))
     rows, imitation, pos_errors, rot_errors = [], [], [], []
     for k, (who, taught, never) in enumerate(lessons):
@@ -157,6 +156,19 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
         record_rates(result, "episodes.plain",
                      *rates(recognised_only(lessons, plain, embeddings, demos)))
     return lessons, open_set
+
+
+def _open_sets(model: Embedder, demos: Demos, fold: Fold | None, calibration: Demos | None,
+               cohort_images: np.ndarray | None, seed: int) -> tuple[OpenSet, OpenSet]:
+    """(plain, S-norm) open sets from `calibration`, else the fold's validation data; the
+    S-norm one is the plain one without `cohort_images`."""
+    if calibration is None:
+        calibration = demos.subset(np.isin(np.arange(len(demos)), fold.val)
+                                   ) if fold is not None else demos
+    cal = (model, calibration.images, calibration.labels, calibration.groups)
+    plain = OpenSet(open_set_threshold(*cal))
+    return plain, plain if cohort_images is None else cohort_open_set(
+        model, cohort_images, *cal[1:], seed)
 
 
 def _unseen_signs(demos: Demos, fold: Fold | None, count: int) -> Demos:

@@ -44,8 +44,10 @@ from scenarios.teach_a_sign.protocol import (
 )
 from scenarios.teach_a_sign.unseen import (
     PROTOCOL,
+    OpenSet,
     Vocabulary,
     score_strict_unseen,
+    transferred_open_sets,
     unseen_job,
     vocabulary_split,
 )
@@ -162,8 +164,10 @@ def run(config: TeachASignConfig, events: Events,
         result.frames[f"state_image_{k}_{demos.labels[k]}"] = state_image_rgb(demos.images[k])
     if c.episodes > 0 and model is not None:
         events.progress(total - c.episodes, total, "teach → recognise → perform")
+        transferred = _other_folds_open_sets(c, demos, plan["loco"], protocol, model, cohort,
+                                             events) if calibration is None else None
         lessons, open_set = run_episodes(c, demos, model, first, result, events,
-                                         calibration, cohort)
+                                         calibration, cohort, transferred)
         if open_set.cohort is not None and kept in result.models:  # for `hri teach --model`
             result.files[f"models/{kept}.cohort.npy"] = open_set.cohort.npy_bytes()
             result.metrics["open_set.cohort_top_k"] = float(open_set.cohort.top_k)
@@ -171,6 +175,23 @@ def run(config: TeachASignConfig, events: Events,
             score_bound(bound_models, vocabulary, demos, lessons, c.seed, result)
     events.progress(total, total, "done")
     return result
+
+
+def _other_folds_open_sets(c: TeachASignConfig, demos: Demos, folds: list, protocol:
+                           ProtocolResult, model: object, cohort: np.ndarray | None,
+                           events: Events) -> tuple[OpenSet, OpenSet] | None:
+    """Auslan: the first fold's network cut where the other folds' networks let 90 % of
+    their unseen signs' one-shot matches through (`unseen.transferred_open_sets`), not on
+    its own validation takes of signs it trained on. None elsewhere (synthetic runs
+    calibrate on held-out pseudo-signs or, leave-one-class-out, on the fold's validation)."""
+    others = [(protocol.models[f"loco:{f.name}"], demos.images[f.train],
+               demos.subset(np.isin(np.arange(len(demos)), f.test))) for f in folds[1:]
+              if f"loco:{f.name}" in protocol.models]
+    if c.dataset != "auslan" or not others or cohort is None:
+        return None
+    events.log(f"open set: the cut that lets 90 % of the one-shot matches through for the "
+               f"other {len(others)} folds' networks, on the signs each never trained on")
+    return transferred_open_sets(model, cohort, others, c.seed)
 
 
 def _run_protocols(c: TeachASignConfig, prototype: object, demos: Demos,

@@ -98,6 +98,13 @@ def open_set_threshold(model: Any, images: np.ndarray, labels: np.ndarray,
     paper signs' one-shot matches through as well. Without two groups any other
     demonstration of the sign counts. With `norm` the cut is on the S-norm scores
     (`recognizers.score_norm`), as a library with that cohort compares them."""
+    return float(np.quantile(one_shot_matches(model, images, labels, groups, norm), recall))
+
+
+def one_shot_matches(model: Any, images: np.ndarray, labels: np.ndarray,
+                     groups: np.ndarray | None = None, norm: CohortNorm | None = None
+                     ) -> np.ndarray:
+    """The distances (S-norm scores with `norm`) of `open_set_threshold`'s matches."""
     labels = np.asarray(labels)
     groups = np.zeros(len(labels)) if groups is None else np.asarray(groups)
     same = labels[:, None] == labels[None]
@@ -110,7 +117,28 @@ def open_set_threshold(model: Any, images: np.ndarray, labels: np.ndarray,
     if norm is not None:
         stats = norm.stats(embeddings)
         dist = norm.normalise(dist, stats, stats)
-    return float(np.quantile(dist[pairs], recall))
+    return dist[pairs]
+
+
+def transferred_open_sets(model: Any, cohort_images: np.ndarray,
+                          others: list[tuple[Any, np.ndarray, Demos]], seed: int = 0
+                          ) -> tuple[OpenSet, OpenSet]:
+    """`model`'s plain and S-norm open sets, cut where `RECALL` of the one-shot matches
+    fall for *other* networks of the same recipe, each on the signs it never trained on
+    (`others`: network, what it trained on, its unseen demonstrations — an Auslan run's
+    other folds). A network's own validation takes are of signs it trained on, which lie
+    closer together than a new sign's takes, so a cut taken there lets too few of a new
+    sign's matches through; and `model`'s own unseen signs are what its episodes ask.
+    The S-norm scores carry over from network to network: each is normalised against
+    that network's own cohort."""
+    plain, scores = [], []
+    for other, trained, unseen in others:
+        cal = (other, unseen.images, unseen.labels, unseen.groups)
+        plain.append(one_shot_matches(*cal))
+        scores.append(one_shot_matches(*cal, norm=training_cohort(other, trained, seed)))
+    return (OpenSet(float(np.quantile(np.concatenate(plain), RECALL))),
+            OpenSet(float(np.quantile(np.concatenate(scores), RECALL)),
+                    training_cohort(model, cohort_images, seed)))
 
 
 def cohort_open_set(model: Any, cohort_images: np.ndarray, images: np.ndarray,

@@ -163,3 +163,34 @@ def test_a_cold_cache_trains_on_the_free_cores_and_records_how_many(tmp_path,
     monkeypatch.setattr(embedder_module, "free_cores", lambda: 0)
     cached_embedder(spec, seed=1, performers=2, vocabulary=12, signers=2)
     assert seen == [2, 1]
+
+
+def test_an_open_set_taken_from_other_networks_unseen_signs_lets_their_share_through(
+) -> None:
+    """An Auslan run's first network is cut where the other folds' networks let 90 % of
+    their unseen signs' one-shot matches through: takes that spread as a new sign's do,
+    not as the validation takes of signs it trained on; pooled over the other folds, and
+    normalised against the first network's own cohort."""
+    from scenarios.teach_a_sign.data import Demos
+    from scenarios.teach_a_sign.unseen import training_cohort, transferred_open_sets
+
+    trained, labels, groups = _circle(8, spread=0.02, seed=1)  # a network's own signs
+    new, _, _ = _circle(8, spread=0.08, seed=2)  # takes of signs it never saw
+    other, _, _ = _circle(8, spread=0.12, seed=3)
+
+    def unseen(points):
+        return Demos(labels, groups, points, [], 100.0)
+
+    plain, normed = transferred_open_sets(_Identity(), trained, [(_Identity(), trained,
+                                                                 unseen(new))])
+    own = open_set_threshold(_Identity(), trained, labels, groups)
+    assert plain.threshold == pytest.approx(open_set_threshold(_Identity(), new, labels,
+                                                               groups))
+    assert plain.threshold > 2 * own  # the own validation takes would cut too tight
+    np.testing.assert_array_equal(normed.cohort.cohort,  # the first network's own cohort
+                                  training_cohort(_Identity(), trained).cohort)
+    pooled, _ = transferred_open_sets(_Identity(), trained, [
+        (_Identity(), trained, unseen(new)), (_Identity(), trained, unseen(other))])
+    cross = (labels[:, None] == labels[None]) & (groups[:, None] != groups[None])
+    both = np.concatenate([cosine_distances(new)[cross], cosine_distances(other)[cross]])
+    assert np.mean(both <= pooled.threshold) == pytest.approx(0.9, abs=0.01)
