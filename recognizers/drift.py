@@ -89,10 +89,10 @@ def velocity_series(series: np.ndarray, fps: float, smooth: int = 5) -> np.ndarr
     out = series.copy()
     kernel = np.ones(smooth) / smooth
     for glove in gloves(series.shape[1]):
-        pos = series[:, glove][:, POSITION]
-        padded = np.pad(pos, ((smooth // 2, smooth - 1 - smooth // 2), (0, 0)), mode="edge")
+        channels = out[:, glove]  # a view: the write below lands in `out`
+        padded = np.pad(channels[:, POSITION], ((smooth // 2, smooth - 1 - smooth // 2),
+                                                (0, 0)), mode="edge")
         smoothed = np.stack([np.convolve(padded[:, k], kernel, "valid") for k in range(3)],
                             1)
-        out[:, glove.start + POSITION.start:glove.start + POSITION.stop] = (
-            np.gradient(smoothed, axis=0) * fps if len(series) > 1 else 0.0)
+        channels[:, POSITION] = np.gradient(smoothed, axis=0) * fps if len(series) > 1 else 0.0
     return out

@@ -148,10 +148,12 @@ def auslan_demos(data_dir: str, hand: str = "right", signs: tuple[str, ...] | No
     against its own statistics, `velocity` puts the hand's velocity in place of its
     position (`recognizers.drift`)."""
     recordings = load_auslan(data_dir, signs=signs)
-    means = {side: Rotation.concatenate([auslan_rotation(r, side) for r in recordings]
-                                        ).mean().as_quat()
-             for side in (("right", "left") if hand == "both" else (hand,))}
-    reference, other = means.get("right" if hand == "both" else hand), means.get("left")
+    def mean_rotation(side: str) -> np.ndarray:
+        return Rotation.concatenate([auslan_rotation(r, side) for r in recordings]
+                                    ).mean().as_quat()
+
+    reference = mean_rotation("right" if hand == "both" else hand)
+    other = mean_rotation("left") if hand == "both" else None
     tracks = [track_from_auslan(r, hand, reference, other) for r in recordings]
     if drift == "session":
         sessions = np.array([r.session for r in recordings])

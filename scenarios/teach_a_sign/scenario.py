@@ -184,10 +184,12 @@ def _other_folds_open_sets(c: TeachASignConfig, demos: Demos, folds: list, proto
     their unseen signs' one-shot matches through (`unseen.transferred_open_sets`), not on
     its own validation takes of signs it trained on. None elsewhere (synthetic runs
     calibrate on held-out pseudo-signs or, leave-one-class-out, on the fold's validation)."""
+    if c.dataset != "auslan" or cohort is None:
+        return None
     others = [(protocol.models[f"loco:{f.name}"], demos.images[f.train],
                demos.subset(np.isin(np.arange(len(demos)), f.test))) for f in folds[1:]
               if f"loco:{f.name}" in protocol.models]
-    if c.dataset != "auslan" or not others or cohort is None:
+    if not others:
         return None
     events.log(f"open set: the cut that lets 90 % of the one-shot matches through for the "
                f"other {len(others)} folds' networks, on the signs each never trained on")

@@ -98,13 +98,15 @@ def open_set_threshold(model: Any, images: np.ndarray, labels: np.ndarray,
     paper signs' one-shot matches through as well. Without two groups any other
     demonstration of the sign counts. With `norm` the cut is on the S-norm scores
     (`recognizers.score_norm`), as a library with that cohort compares them."""
-    return float(np.quantile(one_shot_matches(model, images, labels, groups, norm), recall))
+    return float(np.quantile(one_shot_matches(model.transform(images), labels, groups, norm),
+                             recall))
 
 
-def one_shot_matches(model: Any, images: np.ndarray, labels: np.ndarray,
+def one_shot_matches(embeddings: np.ndarray, labels: np.ndarray,
                      groups: np.ndarray | None = None, norm: CohortNorm | None = None
                      ) -> np.ndarray:
-    """The distances (S-norm scores with `norm`) of `open_set_threshold`'s matches."""
+    """The distances (S-norm scores with `norm`) of `open_set_threshold`'s matches, from
+    the demonstrations' embeddings."""
     labels = np.asarray(labels)
     groups = np.zeros(len(labels)) if groups is None else np.asarray(groups)
     same = labels[:, None] == labels[None]
@@ -112,7 +114,6 @@ def one_shot_matches(model: Any, images: np.ndarray, labels: np.ndarray,
     pairs = cross if cross.any() else same & ~np.eye(len(labels), dtype=bool)
     if not pairs.any():
         raise UserError("open-set calibration needs a sign with two demonstrations")
-    embeddings = model.transform(images)
     dist = cosine_distances(embeddings)
     if norm is not None:
         stats = norm.stats(embeddings)
@@ -133,9 +134,10 @@ def transferred_open_sets(model: Any, cohort_images: np.ndarray,
     that network's own cohort."""
     plain, scores = [], []
     for other, trained, unseen in others:
-        cal = (other, unseen.images, unseen.labels, unseen.groups)
-        plain.append(one_shot_matches(*cal))
-        scores.append(one_shot_matches(*cal, norm=training_cohort(other, trained, seed)))
+        embeddings = other.transform(unseen.images)
+        plain.append(one_shot_matches(embeddings, unseen.labels, unseen.groups))
+        scores.append(one_shot_matches(embeddings, unseen.labels, unseen.groups,
+                                       training_cohort(other, trained, seed)))
     return (OpenSet(float(np.quantile(np.concatenate(plain), RECALL))),
             OpenSet(float(np.quantile(np.concatenate(scores), RECALL)),
                     training_cohort(model, cohort_images, seed)))
