@@ -35,6 +35,32 @@ def screen(session: str) -> str:
     return tmux("capture-pane", "-p", "-t", session)
 
 
+def field(session: str, label: str) -> tuple[int, str]:
+    """The screen row of the list field labelled `label`, and the value it shows."""
+    lines = screen(session).splitlines()
+    index = next(i for i, line in enumerate(lines) if f"{label} list of str" in line)
+    return index, (lines[index].split("list of str")[1].split() or [""])[0]
+
+
+def type_into(session: str, label: str, keys: list[str], text: str) -> None:
+    """Move focus to the field labelled `label` with `keys`, then replace its text.
+
+    A key sent while the app is still handling the Tab before it goes to the widget that
+    had focus, so each step waits for what it changes: the terminal's cursor moves into
+    the field (it has focus, its text selected), then the field shows `text`.
+    """
+    for key in keys:
+        tmux("send-keys", "-t", session, key)
+    deadline = time.monotonic() + 60
+    while int(tmux("display", "-p", "-t", session, "#{cursor_y}")) != field(session, label)[0]:
+        assert time.monotonic() < deadline, f"the {label!r} field never took focus"
+        time.sleep(0.1)
+    tmux("send-keys", "-t", session, "-l", text)  # typing replaces the selected text
+    while field(session, label)[1] != text:
+        assert time.monotonic() < deadline, f"{label!r} never showed {text!r}:\n{screen(session)}"
+        time.sleep(0.1)
+
+
 def alive(session: str) -> bool:
     return subprocess.run(["tmux", "-L", SOCKET, "has-session", "-t", session],
                           capture_output=True).returncode == 0
@@ -61,12 +87,9 @@ def test_hri_tui_runs_a_scenario_in_a_real_terminal(tmp_path: Path):
         subprocess.run(["tmux", "-L", SOCKET, "resize-window", "-t", session, "-x", "100",
                         "-y", "30"], capture_output=True)
         wait_for(session, "robots list", timeout=60)  # the Configure form painted
-        # the first field is focused with its text selected: typing replaces it
-        for keys in (["Tab"] * 3, list("uhand"), ["Tab"], list("mujoco"), ["C-r"]):
-            for key in keys:
-                tmux("send-keys", "-t", session, key)
-                time.sleep(0.05)
-            time.sleep(0.5)  # let focus move before the next field's keys
+        type_into(session, "robots", ["Tab"] * 3, "uhand")
+        type_into(session, "engines", ["Tab"], "mujoco")
+        tmux("send-keys", "-t", session, "C-r")
         wait_for(session, "robot-gallery — ok", timeout=180)
         shown = wait_for(session, "tracking_rms_deg", timeout=10)  # the finished table
         row = next(line for line in shown.splitlines() if "uhand" in line)
