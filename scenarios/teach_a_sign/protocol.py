@@ -32,6 +32,7 @@ from executors import job_events
 from recognizers.drift import augment_images
 from recognizers.nearest_neighbour import series_dataset
 from recognizers.nway import draw_rounds, nway_accuracy
+from recognizers.state_image import gloves
 from scenarios.teach_a_sign.data import Demos
 
 NWAYS = (4, 8, 12, 16)
@@ -69,12 +70,19 @@ def baseline_distances(demos: Demos, names: list[str], dtw_step: int
                        ) -> dict[str, np.ndarray]:
     """All-pairs distances of each baseline, by label (they learn nothing, so once
     suffices). A recognizer of joint-angle series (`input_kind = "series"`) gets the
-    demonstrations' series, every `dtw_step`-th frame; the others get state images."""
+    demonstrations' series, every `dtw_step`-th frame; the others get state images.
+
+    They read the imitated hand's glove only (the first block of a two-glove image): in a
+    frame distance the other hand's noise weighs as much as this one's, and on the Auslan
+    recordings both gloves cost DTW and raw 1-NN 1–5 points, so the one glove is the
+    stronger baseline to set the CNN beside."""
+    hand = gloves(demos.images.shape[1])[0]
     out = {}
     for name in names:
         baseline = recognizers.get(name)()
         series = getattr(baseline, "input_kind", "") == "series"
-        X = series_dataset(demos.series, dtw_step) if series else demos.images
+        X = series_dataset([s[:, hand] for s in demos.series], dtw_step) if series \
+            else demos.images[:, hand]
         out[label(name)] = baseline.pairwise(X)
     return out
 

@@ -15,6 +15,7 @@ from console.cli import main
 from recognizers.hand_track import track_from_auslan
 from scenarios.events import Recorder
 from scenarios.teach_a_sign.data import auslan_demos
+from scenarios.teach_a_sign.protocol import baseline_distances
 from scenarios.teach_a_sign.session import DemoSource, TeachConfig, recognise_sign
 from sensors.auslan import load_auslan, read_tsd
 
@@ -111,7 +112,7 @@ def test_both_gloves_are_read_recognised_together_and_kept_by_the_library(
         tmp_path, capsys) -> None:
     """`hand=both`: two signs whose right hands are the same take apart only by the left
     glove; a run on both gloves keeps both palm references, and a library made from it
-    reads both gloves of a new file."""
+    reads both gloves of a new file. The baselines read the imitated (right) glove only."""
     from scenarios.teach_a_sign.data import OTHER_REFERENCE_METRIC, REFERENCE_METRIC
 
     _write_session(tmp_path / "auslan" / "tctodd1", ("cold",), takes=1)
@@ -129,6 +130,8 @@ def test_both_gloves_are_read_recognised_together_and_kept_by_the_library(
     np.testing.assert_array_equal(both.images[:, :12], right.images)
     assert {f"{REFERENCE_METRIC}.w", f"{OTHER_REFERENCE_METRIC}.w"} <= set(both.stats)
     assert len(both.positions[0][0]) == 12  # the robot imitates the right hand
+    for name, dist in baseline_distances(both, ["dtw-1nn", "raw-1nn"], 1).items():
+        assert dist[0, 1] == pytest.approx(0, abs=1e-5), name  # they read the right glove
     root, run = _tiny_run(tmp_path / "run", hand="both")
     lib, demo = tmp_path / "both.db", root / "auslan" / "tctodd1" / "cold-1.tsd"
     assert _teach(lib, demo, run / "models" / "cnn.safetensors") == 0
