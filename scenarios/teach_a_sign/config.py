@@ -84,6 +84,10 @@ class TeachASignConfig:
 
     episodes: int = setting(3, "teach → recognise → perform episodes on the robot",
                             "robot", NON_NEGATIVE)
+    episode_lessons: int = setting(1, "lessons in all, the people taking turns (each "
+                                   "gives an equal share, at least one), each teaching its "
+                                   "own draw of `episodes` signs: more give a steadier "
+                                   "figure, at a lookup a query", "robot", AT_LEAST_ONE)
     episode_bound: bool = setting(False, "also score the episodes with, for each person, "
                                   "the embedder trained on the pseudo-signs and every "
                                   "paper-sign take by the others: what knowing the signs "
@@ -101,6 +105,7 @@ class TeachASignConfig:
 # (`--dataset auslan`: 88 s `wall_time_s` against 128 s, the same session, 2026-12-23)
 QUICK = {"performers": 6, "vocabulary": 200, "folds": 4, "strict_folds": 1, "performer_folds": 1,
          "auslan_folds": 4, "rounds": 300, "eval_repeats": 2, "dtw_step": 3, "episodes": 3,
+         "episode_lessons": 60,
          "embedder.width": 8, "embedder.learning_rate": 0.05, "embedder.anchor_repeats": 3,
          "embedder.max_epochs": 40, "embedder.negative_pool": 8, "embedder.derivatives": True}
 # the paper's budget, spelled out: hours on 2 CPU cores (negative_pool 8: each triplet's
@@ -109,7 +114,7 @@ PAPER = {"performers": 12, "repeats": 3, "folds": 16, "rounds": 1000, "eval_repe
          "embedder": "triplet-cnn", "embedder.width": 32, "embedder.learning_rate": 0.001,
          "embedder.batch_size": 128, "embedder.max_epochs": 200, "embedder.lr_patience": 4,
          "embedder.stop_patience": 10, "embedder.margin": 0.2,
-         "embedder.negative_pool": 8}
+         "embedder.negative_pool": 8, "episode_lessons": 60}
 #: fields a run on the Auslan recordings does not read
 SYNTHETIC_ONLY = ("performers", "vocabulary", "folds", "strict_folds", "performer_folds",
                   "episode_bound")

@@ -11,8 +11,11 @@ sign not taught, by everybody, must come out `unknown`. One teacher with three s
 15 taught queries a take — one miss moves the rate by 7 points and the figure says more
 about which three signs were drawn than about the embedder — so each teacher draws their
 own signs and the rates pool every library, and every take is asked, not only each
-person's first (three times the queries at the cost of a lookup each). The first
-teacher's signs are the robot's: it performs each (frames, hand position and orientation
+person's first (three times the queries at the cost of a lookup each). With few people
+(three Auslan sessions: three lessons) each gives several lessons, each its own
+draw of signs, for the same reason: `episode_lessons` in all (the presets: 60, so a
+figure pools ~60 lessons whether 3 sessions or 12 people teach). The first
+lesson's signs are the robot's: it performs each (frames, hand position and orientation
 error); the first is also played on another registered engine and the two engines' joint
 trajectories compared (parity).
 The libraries normalise their one-shot scores against a cohort of what the network
@@ -61,21 +64,23 @@ def _shown_by(demos: Demos, name: str, skip: str | None) -> list[int]:
     return [int(i) for i in np.flatnonzero((demos.labels == name) & others)]
 
 
-def draw_lessons(demos: Demos, count: int, first: list[str], seed: int
+def draw_lessons(demos: Demos, count: int, first: list[str], seed: int, per_teacher: int = 1
                  ) -> list[tuple[str, dict[str, int], list[str]]]:
-    """Per teacher (each person in turn): the signs they teach (sign → their
-    demonstration) and the signs left untaught; the first teacher starts with `first`."""
+    """Per lesson, `per_teacher` of them by each person in turn: the teacher, the signs
+    they teach (sign → their demonstration) and the signs left untaught, each lesson its
+    own draw; the first lesson starts with `first`."""
     rng = np.random.default_rng(seed)
     out = []
-    for k, who in enumerate(sorted(set(demos.groups.tolist()))):
-        lead = first if k == 0 else []
-        order = lead + [str(c) for c in rng.permutation(demos.classes) if c not in lead]
-        taught: dict[str, int] = {}
-        for name in order:
-            i = _first_by(demos, name, who)
-            if i is not None and len(taught) < count:
-                taught[name] = i
-        out.append((who, taught, [c for c in order if c not in taught]))
+    for who in sorted(set(demos.groups.tolist())):
+        for _ in range(per_teacher):
+            lead = first if not out else []
+            order = lead + [str(c) for c in rng.permutation(demos.classes) if c not in lead]
+            taught: dict[str, int] = {}
+            for name in order:
+                i = _first_by(demos, name, who)
+                if i is not None and len(taught) < count:
+                    taught[name] = i
+            out.append((who, taught, [c for c in order if c not in taught]))
     return out
 
 
@@ -105,12 +110,13 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
                  calibration: Demos | None = None,
                  cohort_images: np.ndarray | None = None,
                  open_sets: tuple[OpenSet, OpenSet] | None = None) -> tuple[list, OpenSet]:
-    """Every person teaches `episodes` signs once each into a fresh library (see the
-    module docstring): `episodes.recognised` is the share of the taught signs' queries
-    recognised, `episodes.unknown_rejected` the share of the untaught signs' queries that
-    come out `unknown`, over every teacher's library. The robot performs the first
-    teacher's signs. The open-set threshold comes from `calibration` (signs the network
-    did not train on), else the fold's validation data. With `cohort_images` (what the
+    """Every person in turn teaches `episodes` signs once each into a fresh library, in
+    `episode_lessons` lessons in all (see the module docstring): `episodes.recognised` is
+    the share of the taught signs' queries recognised, `episodes.unknown_rejected` the
+    share of the untaught signs' queries that come out `unknown`, over every lesson's
+    library. The robot performs the first lesson's signs. The open-set threshold comes
+    from `calibration` (signs the network did not train on), else the fold's validation
+    data. With `cohort_images` (what the
     network trained on) the libraries rank and cut S-norm scores against a cohort of
     them, as `hri teach`'s do, and `episodes.plain.*` are the same lessons cut on plain
     distances beside them. `open_sets` (plain, S-norm) are cuts calibrated elsewhere
@@ -130,7 +136,9 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
                    "never trained on")
     demos = asked
     first = [fold.name] if fold is not None and fold.name in demos.classes else []
-    lessons = draw_lessons(demos, config.episodes, first, config.seed)
+    people = len(set(demos.groups.tolist()))
+    lessons = draw_lessons(demos, config.episodes, first, config.seed,
+                           -(-config.episode_lessons // people))  # an equal share, ≥ 1
     embeddings = np.asarray(model.transform(demos.images))
     rows, imitation, pos_errors, rot_errors = [], [], [], []
     for k, (who, taught, never) in enumerate(lessons):
@@ -150,7 +158,8 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
                              j == 0)
                 else:  # the other teachers' libraries are for recognition only
                     library.teach(name, _example(demos, embeddings, name, i))
-            rows += _queries(library, embeddings, demos, who, taught, never)
+            rows += [{**row, "lesson": k + 1}
+                     for row in _queries(library, embeddings, demos, who, taught, never)]
     _record(rows, imitation, pos_errors, rot_errors, result, events)
     if open_set is not plain:
         record_rates(result, "episodes.plain",

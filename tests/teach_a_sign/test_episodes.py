@@ -40,6 +40,19 @@ def test_every_person_teaches_their_own_demonstrations_and_the_first_starts_as_t
     assert draw_lessons(demos, 2, ["C"], seed=0) == lessons  # deterministic from the seed
 
 
+def test_each_person_gives_as_many_lessons_as_asked_each_its_own_draw() -> None:
+    demos = _demos()
+    one = draw_lessons(demos, 2, ["C"], seed=0)
+    lessons = draw_lessons(demos, 2, ["C"], seed=0, per_teacher=3)
+    assert [who for who, _, _ in lessons] == ["P1"] * 3 + ["P2"] * 3 + ["P3"] * 3
+    assert lessons[0] == one[0] and next(iter(lessons[0][1])) == "C"
+    for who, taught, never in lessons:
+        assert len(taught) == 2 and sorted([*taught, *never]) == list("ABCD")
+        assert all(demos.groups[i] == who for i in taught.values())
+    for k in range(0, 9, 3):  # one person's lessons do not all teach the same signs
+        assert len({tuple(sorted(taught)) for _, taught, _ in lessons[k:k + 3]}) > 1
+
+
 def test_queries_show_taught_signs_by_others_and_untaught_ones_by_everybody() -> None:
     demos = _demos()
     embeddings = np.eye(4)[[ord(s) - ord("A") for s in demos.labels]]
