@@ -21,7 +21,7 @@ from performers.signs import SIGNS, Sign
 from recognizers.drift import normalise_sessions, velocity_series
 from recognizers.hand_track import HandTrack, auslan_rotation, track_from_auslan, track_from_bvh
 from recognizers.segmentation import bad_reasons, match_segments, precision_recall, segment
-from recognizers.state_image import state_image
+from recognizers.state_image import ROWS, state_image
 from sensors.auslan import load_auslan
 
 #: a found demonstration matches the truth when both ends are within this many frames
@@ -148,6 +148,7 @@ def auslan_demos(data_dir: str, hand: str = "right", signs: tuple[str, ...] | No
     against its own statistics, `velocity` puts the hand's velocity in place of its
     position (`recognizers.drift`)."""
     recordings = load_auslan(data_dir, signs=signs)
+
     def mean_rotation(side: str) -> np.ndarray:
         return Rotation.concatenate([auslan_rotation(r, side) for r in recordings]
                                     ).mean().as_quat()
@@ -158,8 +159,8 @@ def auslan_demos(data_dir: str, hand: str = "right", signs: tuple[str, ...] | No
     if drift == "session":
         sessions = np.array([r.session for r in recordings])
         fixed = normalise_sessions([t.channels for t in tracks], sessions)
-        tracks = [HandTrack(f[:, :12], t.fps, t.handedness, t.arm_length,
-                            f[:, 12:] if t.other is not None else None)
+        tracks = [HandTrack(f[:, :ROWS], t.fps, t.handedness, t.arm_length,
+                            f[:, ROWS:] if t.other is not None else None)
                   for f, t in zip(fixed, tracks, strict=True)]
     stats = {"demos.kept": float(len(recordings))} | {
         f"{REFERENCE_METRIC}.{axis}": float(v) for axis, v in zip("xyzw", reference,

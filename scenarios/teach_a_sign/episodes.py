@@ -64,15 +64,16 @@ def _shown_by(demos: Demos, name: str, skip: str | None) -> list[int]:
     return [int(i) for i in np.flatnonzero((demos.labels == name) & others)]
 
 
-def draw_lessons(demos: Demos, count: int, first: list[str], seed: int, per_teacher: int = 1
+def draw_lessons(demos: Demos, count: int, first: list[str], seed: int, lessons: int = 1
                  ) -> list[tuple[str, dict[str, int], list[str]]]:
-    """Per lesson, `per_teacher` of them by each person in turn: the teacher, the signs
-    they teach (sign → their demonstration) and the signs left untaught, each lesson its
-    own draw; the first lesson starts with `first`."""
+    """Per lesson — at least `lessons` in all, each person in turn giving an equal share,
+    at least one —: the teacher, the signs they teach (sign → their demonstration) and the
+    signs left untaught, each lesson its own draw; the first lesson starts with `first`."""
     rng = np.random.default_rng(seed)
+    teachers = sorted(set(demos.groups.tolist()))
     out = []
-    for who in sorted(set(demos.groups.tolist())):
-        for _ in range(per_teacher):
+    for who in teachers:
+        for _ in range(-(-lessons // len(teachers))):  # ceil: an equal share, ≥ 1
             lead = first if not out else []
             order = lead + [str(c) for c in rng.permutation(demos.classes) if c not in lead]
             taught: dict[str, int] = {}
@@ -116,14 +117,13 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
     share of the untaught signs' queries that come out `unknown`, over every lesson's
     library. The robot performs the first lesson's signs. The open-set threshold comes
     from `calibration` (signs the network did not train on), else the fold's validation
-    data. With `cohort_images` (what the
-    network trained on) the libraries rank and cut S-norm scores against a cohort of
-    them, as `hri teach`'s do, and `episodes.plain.*` are the same lessons cut on plain
-    distances beside them. `open_sets` (plain, S-norm) are cuts calibrated elsewhere
-    (`unseen.transferred_open_sets`: on other folds' unseen signs), in place of either.
-    Returns the lessons (`draw_lessons`, over the demonstrations asked: `demos`, or its
-    held-out signs' share), for scoring the same queries otherwise, and the open set the
-    libraries had."""
+    data. With `cohort_images` (what the network trained on) the libraries rank and cut
+    S-norm scores against a cohort of them, as `hri teach`'s do, and `episodes.plain.*`
+    are the same lessons cut on plain distances beside them. `open_sets` (plain, S-norm)
+    are cuts calibrated elsewhere (`unseen.transferred_open_sets`: on other folds' unseen
+    signs), in place of either. Returns the lessons (`draw_lessons`, over the
+    demonstrations asked: `demos`, or its held-out signs' share), for scoring the same
+    queries otherwise, and the open set the libraries had."""
     if open_sets is None:
         open_sets = _open_sets(model, demos, fold, calibration, cohort_images, config.seed)
     plain, open_set = open_sets
@@ -136,9 +136,7 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
                    "never trained on")
     demos = asked
     first = [fold.name] if fold is not None and fold.name in demos.classes else []
-    people = len(set(demos.groups.tolist()))
-    lessons = draw_lessons(demos, config.episodes, first, config.seed,
-                           -(-config.episode_lessons // people))  # an equal share, ≥ 1
+    lessons = draw_lessons(demos, config.episodes, first, config.seed, config.episode_lessons)
     embeddings = np.asarray(model.transform(demos.images))
     rows, imitation, pos_errors, rot_errors = [], [], [], []
     for k, (who, taught, never) in enumerate(lessons):

@@ -43,7 +43,7 @@ def test_every_person_teaches_their_own_demonstrations_and_the_first_starts_as_t
 def test_each_person_gives_as_many_lessons_as_asked_each_its_own_draw() -> None:
     demos = _demos()
     one = draw_lessons(demos, 2, ["C"], seed=0)
-    lessons = draw_lessons(demos, 2, ["C"], seed=0, per_teacher=3)
+    lessons = draw_lessons(demos, 2, ["C"], seed=0, lessons=8)  # 3 people: 3 each
     assert [who for who, _, _ in lessons] == ["P1"] * 3 + ["P2"] * 3 + ["P3"] * 3
     assert lessons[0] == one[0] and next(iter(lessons[0][1])) == "C"
     for who, taught, never in lessons:
