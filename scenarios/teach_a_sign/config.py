@@ -49,6 +49,12 @@ class TeachASignConfig:
                               "(synthetic; 0: that protocol off)", "data", NON_NEGATIVE)
     vocabulary_repeats: int = setting(1, "demonstrations of each pseudo-sign per performer",
                                       "data", AT_LEAST_ONE)
+    vocabulary_positives: str = setting(
+        "farthest", "each triplet's positive when the embedder trains on the pseudo-signs "
+        "(strict-unseen, hri teach's default): the take of the anchor's sign "
+        "farthest from it, another person's, with margin 0.3; or random, as in the paper "
+        "(the paper-sign folds and the bound always draw at random)", "data",
+        choices=("farthest", "random"))
 
     embedder: Component = component(
         "triplet-cnn", "learns the state-image embedding (any registered recognizer "

@@ -34,6 +34,7 @@ from scenarios.teach_a_sign.unseen import (
     SIGNERS,
     OpenSet,
     Vocabulary,
+    vocabulary_embedder,
     vocabulary_open_set,
     vocabulary_split,
 )
@@ -42,12 +43,14 @@ DEFAULT_PRESET = "quick"
 #: part of the cache key: bump when what the default embedder trains on changes
 #: (2: the vocabulary signed by `unseen.SIGNERS` people; the open-set threshold by
 #: `unseen.open_set_threshold`'s recall rule; 3: the S-norm cohort and its threshold;
-#: 4: the key names the vocabulary's size, so a run that trained the same can keep it)
-CACHE_VERSION = 4
+#: 4: the key names the vocabulary's size, so a run that trained the same can keep it;
+#: 5: far positives, `unseen.vocabulary_embedder`)
+CACHE_VERSION = 5
 #: how `train_embedder` draws its vocabulary, besides its size, people and seed: the
 #: config fields of a run that draws it the same way (their defaults)
 DRAW = {"dataset": "synthetic", "vocabulary_repeats": 1, "validation_fraction": 0.2,
-        "bad_rate": 0.12, "variability": 1.0, "velocity": False}
+        "bad_rate": 0.12, "variability": 1.0, "velocity": False,
+        "vocabulary_positives": "farthest"}
 
 
 def preset_embedder(preset: str = DEFAULT_PRESET) -> Component:
@@ -60,7 +63,8 @@ def train_embedder(spec: Component | None = None, seed: int = 0, performers: int
                    ) -> tuple[Any, OpenSet]:
     """An embedder trained on the broad pseudo-sign vocabulary (the quick preset's
     `vocabulary` unless told; none of the 16 paper signs; signed by `signers` people, the
-    quick preset's `performers` first) and its open set: a cohort of its training
+    quick preset's `performers` first; far positives, `unseen.vocabulary_embedder`) and
+    its open set: a cohort of its training
     demonstrations (`unseen.training_cohort`) and the threshold on S-norm scores against
     it, calibrated on pseudo-signs it did not train on (deterministic for the seed). The
     threshold does not depend on how many signs a library will hold
@@ -75,8 +79,10 @@ def train_embedder(spec: Component | None = None, seed: int = 0, performers: int
                          signers=signers, velocity=DRAW["velocity"])
     d = v.demos
     with torch_threads(threads):
-        model = train_fold(spec.build(seed=seed), d.images[v.train], d.labels[v.train],
-                           d.images[v.val], d.labels[v.val])
+        model = train_fold(vocabulary_embedder(spec.build(seed=seed),
+                                               DRAW["vocabulary_positives"]),
+                           d.images[v.train], d.labels[v.train], d.images[v.val],
+                           d.labels[v.val])
     return model, vocabulary_open_set(model, v, seed)
 
 
@@ -128,7 +134,8 @@ def _entry(spec: Component, seed: int, performers: int, vocabulary: int, signers
            ) -> tuple[Path, dict]:
     """The cache entry's path stem and the recipe it is keyed by."""
     recipe = {"version": CACHE_VERSION, "spec": spec.record(), "seed": seed,
-              "performers": performers, "signers": signers, "vocabulary": vocabulary}
+              "performers": performers, "signers": signers, "vocabulary": vocabulary,
+              "positives": DRAW["vocabulary_positives"]}  # `unseen.vocabulary_embedder`'s
     key = hashlib.sha256(json.dumps(recipe, sort_keys=True).encode()).hexdigest()[:16]
     return cache_dir() / "teach-a-sign" / f"embedder-{key}", recipe
 

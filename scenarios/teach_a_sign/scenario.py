@@ -49,6 +49,7 @@ from scenarios.teach_a_sign.unseen import (
     score_strict_unseen,
     transferred_open_sets,
     unseen_job,
+    vocabulary_embedder,
     vocabulary_split,
 )
 
@@ -219,7 +220,8 @@ def _run_protocols(c: TeachASignConfig, prototype: object, demos: Demos,
         events.figure("learning_curves", Figure.lines(
             "triplet loss per epoch", curves, "epoch", "loss"))
 
-    jobs = [unseen_job(vocabulary, prototype)] if vocabulary is not None else []
+    jobs = [unseen_job(vocabulary, vocabulary_embedder(prototype, c.vocabulary_positives))
+            ] if vocabulary is not None else []
     labels = [f"{PROTOCOL} training"] if vocabulary is not None else []
     for name, folds in plan.items():
         jobs += fold_jobs(demos, folds, prototype, c.augment, c.seed)

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from sklearn.base import clone
 
 from common.errors import UserError
 from recognizers.metrics import cosine_distances
@@ -38,6 +39,10 @@ RECALL = 0.9
 SIGNERS = 12
 #: training demonstrations kept as the score-normalisation cohort, at most
 COHORT = 1000
+#: `vocabulary_embedder`'s far positives: each triplet's positive the farthest take of
+#: the anchor's sign under the current network, and a wider margin, as that positive
+#: lies farther from its anchor than a random one does
+FAR_POSITIVES = {"positive_pool": 0, "margin": 0.3}
 
 
 @dataclass
@@ -166,9 +171,29 @@ def performer_pairs(groups: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
             for who in sorted(set(groups.tolist()))]
 
 
+def vocabulary_embedder(prototype: Any, positives: str) -> Any:
+    """The embedder the pseudo-signs train (this protocol's and `hri teach`'s default):
+    `prototype` with `FAR_POSITIVES` when `positives` is `"farthest"` and the embedder
+    mines positives, else as it is (`"random"`: the paper's draw).
+
+    With one take per signer of hundreds of signs, a sign's farthest take is another
+    person's way of signing it: what a library taught by one person and shown by another
+    must bridge. Quick preset, 60 lessons, best cut at 0.90 rejected, seeds 0 / 1 / 2:
+    random 0.942 / 0.898 / 0.951, farthest with margin 0.2 0.946 / 0.917 / 0.950, with
+    0.3 0.955 / 0.943 / 0.954 (other network seeds: 0.910 / 0.911 / 0.947 → 0.932 /
+    0.945 / 0.942). On the 16 paper signs' three takes a person the farthest take is an
+    outlier the network chases (leave-one-performer-out 16-way 0.915 → 0.777; trained on
+    every paper-sign take, the episodes' best cut 0.989 → 0.622), so the folds and the
+    episodes' bound, which train on paper signs, keep the embedder's own draw."""
+    if positives != "farthest" or not set(FAR_POSITIVES) <= set(prototype.get_params()):
+        return prototype
+    return clone(prototype).set_params(**FAR_POSITIVES)
+
+
 def unseen_job(vocabulary: Vocabulary, prototype: Any) -> tuple:
-    """`train_fold`'s arguments for the embedder of this protocol: trained on the
-    pseudo-signs, validated (early stopping) on the held-out ones."""
+    """`train_fold`'s arguments for the embedder of this protocol (`vocabulary_embedder`
+    of the run's): trained on the pseudo-signs, validated (early stopping) on the held-out
+    ones."""
     v, pseudo = vocabulary, vocabulary.demos
     return (prototype, pseudo.images[v.train], pseudo.labels[v.train], pseudo.images[v.val],
             pseudo.labels[v.val])

@@ -62,9 +62,11 @@ def test_protocol_end_to_end_is_deterministic_and_complete(tmp_path, monkeypatch
     # the run's checkpoints carry their hyper-parameters (width 4 here, not the default
     # 32), so a new library can be taught from them as docs/teach-a-sign.md says
     run = write_run(first, tmp_path / "runs")
-    for name in ("cnn", "cnn_strict_unseen"):
-        path = run / "models" / f"{name}.safetensors"
-        assert load_checkpoint(path).get_params()["width"] == 4
+    for name, positives in (("cnn", (1, 0.2)), ("cnn_strict_unseen", (0, 0.3))):
+        params = load_checkpoint(run / "models" / f"{name}.safetensors").get_params()
+        assert params["width"] == 4
+        # the pseudo-signs train with far positives, the paper-sign folds draw at random
+        assert (params["positive_pool"], params["margin"]) == positives
     assert main(["data", "glove", "--performers", "1", "--repeats", "1", "--split",
                  "--out", str(tmp_path / "glove")]) == 0
     demo = next((tmp_path / "glove" / "demos").glob("P01_S1_*_Hi.bvh"))

@@ -17,10 +17,12 @@ from scenarios.teach_a_sign.data import synthetic_demos
 from scenarios.teach_a_sign.embedder import cached_embedder, preset_embedder
 from scenarios.teach_a_sign.protocol import baseline_distances, summary, train_fold
 from scenarios.teach_a_sign.unseen import (
+    FAR_POSITIVES,
     PROTOCOL,
     open_set_threshold,
     score_strict_unseen,
     unseen_job,
+    vocabulary_embedder,
     vocabulary_split,
 )
 
@@ -108,6 +110,19 @@ def test_open_set_threshold_lets_through_the_stated_share_of_one_shot_matches() 
     # one person only: any two demonstrations of a sign count
     alone = open_set_threshold(_Identity(), points, labels, None, recall=0.9)
     assert 0.0 < alone < 1 - np.cos(0.7)
+
+
+def test_the_pseudo_signs_train_with_far_positives_unless_told_to_draw_at_random() -> None:
+    prototype = preset_embedder().build(seed=0)
+    far = vocabulary_embedder(prototype, "farthest")
+    # the farthest take of the sign, a wider margin; the paper-sign folds' net untouched
+    assert (far.positive_pool, far.margin) == (0, 0.3)
+    assert (prototype.positive_pool, prototype.margin) == (1, 0.2)
+    assert {k: v for k, v in far.get_params().items() if k not in FAR_POSITIVES} == {
+        k: v for k, v in prototype.get_params().items() if k not in FAR_POSITIVES}
+    assert vocabulary_embedder(prototype, "random") is prototype
+    dtw = Component("recognizer", "dtw-1nn").build()  # mines no positives: as it is
+    assert vocabulary_embedder(dtw, "farthest") is dtw
 
 
 def test_open_set_threshold_refuses_signs_shown_once() -> None:
