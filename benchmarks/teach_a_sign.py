@@ -12,9 +12,13 @@
 - the 16-fold × 4-repeat leave-one-class-out protocol at the paper preset, beside the
   600 s target: one fold is timed and multiplied by 16 (`--full` runs all 16 folds, on
   the local pool when more than one core is available)
+- `--default-embedder`: training the network `hri teach` gives a new library (the broad
+  pseudo-sign vocabulary, on up to two threads, as a cold cache does) with its far
+  positives, beside the same training with random positives and the 120 s target
 
 Conditions (load average, cores, CPU seconds) are measured, see `benchmarks/_common.py`.
-Never asserted in tests. `python benchmarks/teach_a_sign.py [--full | --no-protocol]`
+Never asserted in tests.
+`python benchmarks/teach_a_sign.py [--full | --no-protocol] [--default-embedder]`
 """
 
 from __future__ import annotations
@@ -42,6 +46,7 @@ from recognizers.embedding_net import count_parameters, triplet_loss  # noqa: E4
 from recognizers.state_image import state_image  # noqa: E402
 from recognizers.triplet_cnn import TripletCNN, _class_members, bf16_supported  # noqa: E402
 from scenarios import Events, get  # noqa: E402
+from scenarios.teach_a_sign.embedder import train_embedder  # noqa: E402
 from scenarios.teach_a_sign.library import Example, SignLibrary  # noqa: E402
 
 
@@ -131,7 +136,22 @@ def protocol(full: bool) -> dict:
                        if k.split(".")[0] in ("cnn", "dtw", "raw")}}
 
 
-def main(full: bool, protocol_too: bool = True) -> dict:
+def default_embedder() -> dict:
+    """`train_embedder` with far positives and with random ones, one after the other."""
+    threads = min(2, len(os.sched_getaffinity(0)))
+    seconds = {}
+    for positives in ("random", "farthest"):
+        start = time.perf_counter()
+        train_embedder(threads=threads, positives=positives)
+        seconds[positives] = time.perf_counter() - start
+    return {"default_embedder_threads": threads,
+            "default_embedder_s": ratio(seconds["farthest"], seconds["random"], "seconds",
+                                        "random_positives_s"),
+            "default_embedder_target": ratio(seconds["farthest"], 120.0, "seconds",
+                                             "target_s")}
+
+
+def main(full: bool, protocol_too: bool = True, embedder_too: bool = False) -> dict:
     conditions = Conditions()
     torch.set_num_threads(1)
     rng = np.random.default_rng(0)
@@ -160,8 +180,12 @@ def main(full: bool, protocol_too: bool = True) -> dict:
     }
     if protocol_too:
         figures |= protocol(full)
+    if embedder_too:
+        figures |= default_embedder()
     return figures | {"conditions": conditions.report()}
 
 
 if __name__ == "__main__":
-    print(json.dumps(main("--full" in sys.argv[1:], "--no-protocol" not in sys.argv[1:])))
+    flags = sys.argv[1:]
+    print(json.dumps(main("--full" in flags, "--no-protocol" not in flags,
+                          "--default-embedder" in flags)))

@@ -59,12 +59,12 @@ def preset_embedder(preset: str = DEFAULT_PRESET) -> Component:
 
 
 def train_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
-                   vocabulary: int | None = None, signers: int = SIGNERS, threads: int = 1
-                   ) -> tuple[Any, OpenSet]:
+                   vocabulary: int | None = None, signers: int = SIGNERS, threads: int = 1,
+                   positives: str = DRAW["vocabulary_positives"]) -> tuple[Any, OpenSet]:
     """An embedder trained on the broad pseudo-sign vocabulary (the quick preset's
     `vocabulary` unless told; none of the 16 paper signs; signed by `signers` people, the
-    quick preset's `performers` first; far positives, `unseen.vocabulary_embedder`) and
-    its open set: a cohort of its training
+    quick preset's `performers` first; far positives unless `positives` says "random",
+    `unseen.vocabulary_embedder`) and its open set: a cohort of its training
     demonstrations (`unseen.training_cohort`) and the threshold on S-norm scores against
     it, calibrated on pseudo-signs it did not train on (deterministic for the seed). The
     threshold does not depend on how many signs a library will hold
@@ -79,8 +79,7 @@ def train_embedder(spec: Component | None = None, seed: int = 0, performers: int
                          signers=signers, velocity=DRAW["velocity"])
     d = v.demos
     with torch_threads(threads):
-        model = train_fold(vocabulary_embedder(spec.build(seed=seed),
-                                               DRAW["vocabulary_positives"]),
+        model = train_fold(vocabulary_embedder(spec.build(seed=seed), positives),
                            d.images[v.train], d.labels[v.train], d.images[v.val],
                            d.labels[v.val])
     return model, vocabulary_open_set(model, v, seed)
