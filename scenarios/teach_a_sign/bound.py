@@ -51,7 +51,7 @@ def bound_jobs(vocabulary: Vocabulary, demos: Demos, prototype: Any) -> list[tup
 
 
 def score_bound(models: list[Any], vocabulary: Vocabulary, demos: Demos, lessons: list,
-                seed: int, result: Result) -> None:
+                seed: int, recall: float, result: Result) -> None:
     """Every lesson's queries by each person, recognised by the network trained without
     them (`models`, in `people` order): `episodes.bound.recognised`,
     `episodes.bound.unknown_rejected` and `episodes.bound.best_cut.recognised`, pooled
@@ -61,7 +61,7 @@ def score_bound(models: list[Any], vocabulary: Vocabulary, demos: Demos, lessons
     for who, model in zip(people(demos), models, strict=True):
         cohort = _training(vocabulary, demos, who)[0]
         open_set = cohort_open_set(model, cohort, pseudo.images[val], pseudo.labels[val],
-                                   pseudo.groups[val], seed)
+                                   pseudo.groups[val], seed, recall)
         embeddings = np.asarray(model.transform(demos.images))
         rows += recognised_only(lessons, open_set, embeddings, demos, shown_by=who)
     record_rates(result, "episodes.bound", *rates(rows))

@@ -22,6 +22,13 @@ ALIASES = {name: f"embedder.{name}" for name in EMBEDDER_PARAMS} | {
     "executor": "", "address": "", "workers": ""}
 
 
+#: share of the queries of a taught sign, shown by somebody other than its teacher, that
+#: the open-set threshold lets through (on signs the embedder never trained on): the
+#: recognition a library is asked for. A cut set for 0.90 rejected 0.92-0.95 of the
+#: untaught signs and recognised 0.83-0.93 on the synthetic episodes and on Auslan; one set
+#: for 0.95 rejects 0.89-0.93 and recognises 0.91-0.96 (docs/teach-a-sign.md, "Recall")
+RECALL = 0.95
+
 @dataclass(frozen=True)
 class TeachASignConfig:
     """Every field has a default that runs; presets shrink the budget."""
@@ -94,6 +101,11 @@ class TeachASignConfig:
                                    "gives an equal share, at least one), each teaching its "
                                    "own draw of `episodes` signs: more give a steadier "
                                    "figure, at a lookup a query", "robot", AT_LEAST_ONE)
+    open_set_recall: float = setting(RECALL, "share of another person's takes of a taught "
+                                     "sign the episodes' open-set cut lets through, on "
+                                     "signs the embedder never trained on: higher "
+                                     "recognises more and rejects fewer untaught signs",
+                                     "robot", Range(0, 1, low_open=True))
     episode_bound: bool = setting(False, "also score the episodes with, for each person, "
                                   "the embedder trained on the pseudo-signs and every "
                                   "paper-sign take by the others: what knowing the signs "

@@ -44,8 +44,9 @@ DEFAULT_PRESET = "quick"
 #: (2: the vocabulary signed by `unseen.SIGNERS` people; the open-set threshold by
 #: `unseen.open_set_threshold`'s recall rule; 3: the S-norm cohort and its threshold;
 #: 4: the key names the vocabulary's size, so a run that trained the same can keep it;
-#: 5: far positives, `unseen.vocabulary_embedder`)
-CACHE_VERSION = 5
+#: 5: far positives, `unseen.vocabulary_embedder`; 6: the threshold at `config.RECALL`
+#: 0.95)
+CACHE_VERSION = 6
 #: how `train_embedder` draws its vocabulary, besides its size, people and seed: the
 #: config fields of a run that draws it the same way (their defaults)
 DRAW = {"dataset": "synthetic", "vocabulary_repeats": 1, "validation_fraction": 0.2,

@@ -125,7 +125,8 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
     demonstrations asked: `demos`, or its held-out signs' share), for scoring the same
     queries otherwise, and the open set the libraries had."""
     if open_sets is None:
-        open_sets = _open_sets(model, demos, fold, calibration, cohort_images, config.seed)
+        open_sets = _open_sets(model, demos, fold, calibration, cohort_images, config.seed,
+                               config.open_set_recall)
     plain, open_set = open_sets
     result.metrics["open_set.threshold"] = plain.threshold
     if open_set is not plain:
@@ -166,16 +167,18 @@ def run_episodes(config: TeachASignConfig, demos: Demos, model: Embedder,
 
 
 def _open_sets(model: Embedder, demos: Demos, fold: Fold | None, calibration: Demos | None,
-               cohort_images: np.ndarray | None, seed: int) -> tuple[OpenSet, OpenSet]:
-    """(plain, S-norm) open sets from `calibration`, else the fold's validation data; the
-    S-norm one is the plain one without `cohort_images`."""
+               cohort_images: np.ndarray | None, seed: int, recall: float
+               ) -> tuple[OpenSet, OpenSet]:
+    """(plain, S-norm) open sets that let `recall` of `calibration`'s one-shot matches
+    through, else of the fold's validation data's; the S-norm one is the plain one
+    without `cohort_images`."""
     if calibration is None:
         calibration = demos.subset(np.isin(np.arange(len(demos)), fold.val)
                                    ) if fold is not None else demos
     cal = (model, calibration.images, calibration.labels, calibration.groups)
-    plain = OpenSet(open_set_threshold(*cal))
+    plain = OpenSet(open_set_threshold(*cal, recall))
     return plain, plain if cohort_images is None else cohort_open_set(
-        model, cohort_images, *cal[1:], seed)
+        model, cohort_images, *cal[1:], seed, recall)
 
 
 def _unseen_signs(demos: Demos, fold: Fold | None, count: int) -> Demos:

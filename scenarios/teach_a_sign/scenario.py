@@ -173,7 +173,8 @@ def run(config: TeachASignConfig, events: Events,
             result.files[f"models/{kept}.cohort.npy"] = open_set.cohort.npy_bytes()
             result.metrics["open_set.cohort_top_k"] = float(open_set.cohort.top_k)
         if bound:  # the very queries the episodes asked
-            score_bound(bound_models, vocabulary, demos, lessons, c.seed, result)
+            score_bound(bound_models, vocabulary, demos, lessons, c.seed, c.open_set_recall,
+                        result)
     events.progress(total, total, "done")
     return result
 
@@ -181,10 +182,11 @@ def run(config: TeachASignConfig, events: Events,
 def _other_folds_open_sets(c: TeachASignConfig, demos: Demos, folds: list, protocol:
                            ProtocolResult, model: object, cohort: np.ndarray | None,
                            events: Events) -> tuple[OpenSet, OpenSet] | None:
-    """Auslan: the first fold's network cut where the other folds' networks let 90 % of
-    their unseen signs' one-shot matches through (`unseen.transferred_open_sets`), not on
-    its own validation takes of signs it trained on. None elsewhere (synthetic runs
-    calibrate on held-out pseudo-signs or, leave-one-class-out, on the fold's validation)."""
+    """Auslan: the first fold's network cut where the other folds' networks let
+    `open_set_recall` of their unseen signs' one-shot matches through
+    (`unseen.transferred_open_sets`), not on its own validation takes of signs it trained
+    on. None elsewhere (synthetic runs calibrate on held-out pseudo-signs or,
+    leave-one-class-out, on the fold's validation)."""
     if c.dataset != "auslan" or cohort is None:
         return None
     others = [(protocol.models[f"loco:{f.name}"], demos.images[f.train],
@@ -192,9 +194,10 @@ def _other_folds_open_sets(c: TeachASignConfig, demos: Demos, folds: list, proto
               if f"loco:{f.name}" in protocol.models]
     if not others:
         return None
-    events.log(f"open set: the cut that lets 90 % of the one-shot matches through for the "
-               f"other {len(others)} folds' networks, on the signs each never trained on")
-    return transferred_open_sets(model, cohort, others, c.seed)
+    events.log(f"open set: the cut that lets {c.open_set_recall:.0%} of the one-shot matches "
+               f"through for the other {len(others)} folds' networks, on the signs each "
+               "never trained on")
+    return transferred_open_sets(model, cohort, others, c.seed, c.open_set_recall)
 
 
 def _run_protocols(c: TeachASignConfig, prototype: object, demos: Demos,

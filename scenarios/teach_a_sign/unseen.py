@@ -26,13 +26,11 @@ from sklearn.base import clone
 from common.errors import UserError
 from recognizers.metrics import cosine_distances
 from recognizers.score_norm import CohortNorm
+from scenarios.teach_a_sign.config import RECALL
 from scenarios.teach_a_sign.data import Demos, pseudo_demos
 from scenarios.teach_a_sign.protocol import ProtocolResult, score_rounds
 
 PROTOCOL = "strict_unseen"
-#: share of the queries of a taught sign, shown by somebody other than its teacher, that
-#: the open-set threshold lets through (on signs the embedder never trained on)
-RECALL = 0.9
 #: people who sign the pseudo-vocabulary, at least: the run's performers (the same
 #: generator and seed make them the first ones) and then more. An embedder learns what
 #: stays the same across people from many people; the run's handful is too few
@@ -127,9 +125,9 @@ def one_shot_matches(embeddings: np.ndarray, labels: np.ndarray,
 
 
 def transferred_open_sets(model: Any, cohort_images: np.ndarray,
-                          others: list[tuple[Any, np.ndarray, Demos]], seed: int = 0
-                          ) -> tuple[OpenSet, OpenSet]:
-    """`model`'s plain and S-norm open sets, cut where `RECALL` of the one-shot matches
+                          others: list[tuple[Any, np.ndarray, Demos]], seed: int = 0,
+                          recall: float = RECALL) -> tuple[OpenSet, OpenSet]:
+    """`model`'s plain and S-norm open sets, cut where `recall` of the one-shot matches
     fall for *other* networks of the same recipe, each on the signs it never trained on
     (`others`: network, what it trained on, its unseen demonstrations — an Auslan run's
     other folds). A network's own validation takes are of signs it trained on, which lie
@@ -143,18 +141,20 @@ def transferred_open_sets(model: Any, cohort_images: np.ndarray,
         plain.append(one_shot_matches(embeddings, unseen.labels, unseen.groups))
         scores.append(one_shot_matches(embeddings, unseen.labels, unseen.groups,
                                        training_cohort(other, trained, seed)))
-    return (OpenSet(float(np.quantile(np.concatenate(plain), RECALL))),
-            OpenSet(float(np.quantile(np.concatenate(scores), RECALL)),
+    return (OpenSet(float(np.quantile(np.concatenate(plain), recall))),
+            OpenSet(float(np.quantile(np.concatenate(scores), recall)),
                     training_cohort(model, cohort_images, seed)))
 
 
 def cohort_open_set(model: Any, cohort_images: np.ndarray, images: np.ndarray,
-                    labels: np.ndarray, groups: np.ndarray | None, seed: int = 0) -> OpenSet:
+                    labels: np.ndarray, groups: np.ndarray | None, seed: int = 0,
+                    recall: float = RECALL) -> OpenSet:
     """The S-norm open set of `model`: a cohort of `cohort_images` (what it trained on,
-    `training_cohort`) and the cut on scores against it, calibrated on `images` of signs
-    it did not train on (`open_set_threshold`)."""
+    `training_cohort`) and the cut on scores against it that lets `recall` of the
+    one-shot matches of `images` through, signs it did not train on
+    (`open_set_threshold`)."""
     norm = training_cohort(model, cohort_images, seed)
-    return OpenSet(open_set_threshold(model, images, labels, groups, norm=norm), norm)
+    return OpenSet(open_set_threshold(model, images, labels, groups, recall, norm), norm)
 
 
 def vocabulary_open_set(model: Any, vocabulary: Vocabulary, seed: int = 0) -> OpenSet:

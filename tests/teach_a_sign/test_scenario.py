@@ -112,8 +112,9 @@ def test_quick_preset_cnn_beats_both_baselines_and_robot_performs() -> None:
             for baseline in ("dtw", "raw"):
                 assert m[f"{prefix}.cnn.{n}way"] >= m[f"{prefix}.{baseline}.{n}way"] + 0.05
     # one-shot episodes with that network: every person teaches 3 signs, the others show
-    # them, everyone shows the untaught ones (seed 0, full vocabulary: 0.87 / 0.91; the
-    # threshold is the 90 %-recall cut of held-out pseudo-signs, unseen.open_set_threshold)
+    # them, everyone shows the untaught ones (seed 0, full vocabulary: 0.96 / 0.89; the
+    # threshold lets `open_set_recall` 0.95 of held-out pseudo-signs' cross-person matches
+    # through, unseen.open_set_threshold)
     assert m["episodes.recognised"] >= 0.6
     assert m["episodes.unknown_rejected"] >= 0.6
     # the libraries cut S-norm scores (a cohort of the pseudo-signs it trained on); the

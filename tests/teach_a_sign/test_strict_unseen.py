@@ -182,8 +182,9 @@ def test_a_cold_cache_trains_on_the_free_cores_and_records_how_many(tmp_path,
 
 def test_an_open_set_taken_from_other_networks_unseen_signs_lets_their_share_through(
 ) -> None:
-    """An Auslan run's first network is cut where the other folds' networks let 90 % of
-    their unseen signs' one-shot matches through: takes that spread as a new sign's do,
+    """An Auslan run's first network is cut where the other folds' networks let the
+    asked share (`open_set_recall`) of their unseen signs' one-shot matches through:
+    takes that spread as a new sign's do,
     not as the validation takes of signs it trained on; pooled over the other folds, and
     normalised against the first network's own cohort."""
     from scenarios.teach_a_sign.data import Demos
@@ -204,8 +205,10 @@ def test_an_open_set_taken_from_other_networks_unseen_signs_lets_their_share_thr
     assert plain.threshold > 2 * own  # the own validation takes would cut too tight
     np.testing.assert_array_equal(normed.cohort.cohort,  # the first network's own cohort
                                   training_cohort(_Identity(), trained).cohort)
-    pooled, _ = transferred_open_sets(_Identity(), trained, [
-        (_Identity(), trained, unseen(new)), (_Identity(), trained, unseen(other))])
     cross = (labels[:, None] == labels[None]) & (groups[:, None] != groups[None])
     both = np.concatenate([cosine_distances(new)[cross], cosine_distances(other)[cross]])
-    assert np.mean(both <= pooled.threshold) == pytest.approx(0.9, abs=0.01)
+    for recall in (0.9, 0.6):
+        pooled, _ = transferred_open_sets(_Identity(), trained, [
+            (_Identity(), trained, unseen(new)), (_Identity(), trained, unseen(other))],
+            recall=recall)
+        assert np.mean(both <= pooled.threshold) == pytest.approx(recall, abs=0.01)
