@@ -14,7 +14,8 @@
   the local pool when more than one core is available)
 - `--default-embedder`: training the network `hri teach` gives a new library (the broad
   pseudo-sign vocabulary, on up to two threads, as a cold cache does) with its far
-  positives, beside the same training with random positives and the 120 s target
+  positives, beside the same training with random positives and the 120 s target, and
+  the share of it that draws the vocabulary (one core) beside the network's training
 
 Conditions (load average, cores, CPU seconds) are measured, see `benchmarks/_common.py`.
 Never asserted in tests.
@@ -46,7 +47,7 @@ from recognizers.embedding_net import count_parameters, triplet_loss  # noqa: E4
 from recognizers.state_image import state_image  # noqa: E402
 from recognizers.triplet_cnn import TripletCNN, _class_members, bf16_supported  # noqa: E402
 from scenarios import Events, get  # noqa: E402
-from scenarios.teach_a_sign.embedder import train_embedder  # noqa: E402
+from scenarios.teach_a_sign.embedder import default_vocabulary, train_embedder  # noqa: E402
 from scenarios.teach_a_sign.library import Example, SignLibrary  # noqa: E402
 
 
@@ -137,18 +138,25 @@ def protocol(full: bool) -> dict:
 
 
 def default_embedder() -> dict:
-    """`train_embedder` with far positives and with random ones, one after the other."""
+    """`train_embedder` with far positives and with random ones, one after the other, and
+    what of that time drawing its pseudo-sign vocabulary takes (`default_vocabulary`,
+    timed on its own first), beside the rest: the network's training."""
     threads = min(2, len(os.sched_getaffinity(0)))
-    seconds = {}
+    start = time.perf_counter()
+    default_vocabulary()
+    seconds = {"vocabulary": time.perf_counter() - start}
     for positives in ("random", "farthest"):
         start = time.perf_counter()
         train_embedder(threads=threads, positives=positives)
         seconds[positives] = time.perf_counter() - start
+    network = seconds["farthest"] - seconds["vocabulary"]
     return {"default_embedder_threads": threads,
             "default_embedder_s": ratio(seconds["farthest"], seconds["random"], "seconds",
                                         "random_positives_s"),
             "default_embedder_target": ratio(seconds["farthest"], 120.0, "seconds",
-                                             "target_s")}
+                                             "target_s"),
+            "default_embedder_vocabulary": ratio(seconds["vocabulary"], network, "seconds",
+                                                 "network_s")}
 
 
 def main(full: bool, protocol_too: bool = True, embedder_too: bool = False) -> dict:

@@ -59,6 +59,16 @@ def preset_embedder(preset: str = DEFAULT_PRESET) -> Component:
     return build_config(TeachASignConfig, PRESETS[preset]).embedder
 
 
+def default_vocabulary(seed: int = 0, performers: int = 6, vocabulary: int | None = None,
+                       signers: int = SIGNERS) -> Vocabulary:
+    """The pseudo-sign demonstrations `train_embedder` trains on and calibrates with,
+    drawn as `DRAW` says: generating them is a part of a cold cache's wait of its own
+    (one core, while the network trains on two)."""
+    return vocabulary_split(_count(vocabulary), performers, DRAW["vocabulary_repeats"], seed,
+                            DRAW["validation_fraction"], DRAW["bad_rate"],
+                            DRAW["variability"], signers=signers, velocity=DRAW["velocity"])
+
+
 def train_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
                    vocabulary: int | None = None, signers: int = SIGNERS, threads: int = 1,
                    positives: str = DRAW["vocabulary_positives"]) -> tuple[Any, OpenSet]:
@@ -75,9 +85,7 @@ def train_embedder(spec: Component | None = None, seed: int = 0, performers: int
     give the same recipe sooner, with float rounding of their own (same threads, same
     bits)."""
     spec = spec or preset_embedder()
-    v = vocabulary_split(_count(vocabulary), performers, DRAW["vocabulary_repeats"], seed,
-                         DRAW["validation_fraction"], DRAW["bad_rate"], DRAW["variability"],
-                         signers=signers, velocity=DRAW["velocity"])
+    v = default_vocabulary(seed, performers, vocabulary, signers)
     d = v.demos
     with torch_threads(threads):
         model = train_fold(vocabulary_embedder(spec.build(seed=seed), positives),
