@@ -29,6 +29,7 @@ ALIASES = {name: f"embedder.{name}" for name in EMBEDDER_PARAMS} | {
 #: for 0.95 rejects 0.89-0.93 and recognises 0.91-0.96 (docs/teach-a-sign.md, "Recall")
 RECALL = 0.95
 
+
 @dataclass(frozen=True)
 class TeachASignConfig:
     """Every field has a default that runs; presets shrink the budget."""
