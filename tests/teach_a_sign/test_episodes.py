@@ -3,12 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
-from recognizers.metrics import cosine_distances
 from scenarios.teach_a_sign.data import Demos
 from scenarios.teach_a_sign.episodes import (
-    _open_sets,
     _queries,
     _unseen_signs,
     draw_lessons,
@@ -107,32 +104,3 @@ def test_a_fold_holding_out_enough_signs_is_taught_only_those() -> None:
     assert _unseen_signs(demos, one, 2) is demos
     assert _unseen_signs(demos, fold, 3) is demos  # three signs cannot leave one untaught
     assert _unseen_signs(demos, None, 2) is demos
-
-
-class _FirstTwo:
-    """A toy embedder: a demonstration's first two numbers are its embedding."""
-
-    def transform(self, X: np.ndarray) -> np.ndarray:
-        return np.asarray(X)[:, :2]
-
-
-def test_the_episodes_cut_lets_the_asked_share_of_other_peoples_takes_through() -> None:
-    """`open_set_recall` is the share of another person's takes of a sign the episodes'
-    cut lets through, on the calibration signs: a higher one cuts looser, on plain
-    distances and on S-norm scores alike."""
-    rng = np.random.default_rng(0)
-    labels, groups = np.repeat(np.arange(8).astype(str), 4), np.tile(list("ABCD"), 8)
-    angles = labels.astype(int) * 0.7
-    points = np.stack([np.cos(angles), np.sin(angles)], 1) + rng.normal(0, 0.05, (32, 2))
-    calibration = Demos(labels, groups, points, [], 100.0)
-    cohort = rng.normal(0, 1, (40, 2))
-    cross = (labels[:, None] == labels[None]) & (groups[:, None] != groups[None])
-    cuts = {}
-    for recall in (0.6, 0.95):
-        plain, normed = _open_sets(_FirstTwo(), calibration, None, calibration, cohort, 0,
-                                   recall)
-        assert np.mean(cosine_distances(points)[cross] <= plain.threshold) == \
-            pytest.approx(recall, abs=0.02)
-        assert normed.cohort is not None and normed is not plain
-        cuts[recall] = plain.threshold, normed.threshold
-    assert cuts[0.95][0] > cuts[0.6][0] and cuts[0.95][1] > cuts[0.6][1]

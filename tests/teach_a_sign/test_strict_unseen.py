@@ -112,6 +112,27 @@ def test_open_set_threshold_lets_through_the_stated_share_of_one_shot_matches() 
     assert 0.0 < alone < 1 - np.cos(0.7)
 
 
+def test_the_episodes_cut_lets_the_asked_share_of_other_peoples_takes_through() -> None:
+    """`open_set_recall` is the share of another person's takes of a sign the episodes'
+    cut lets through, on the calibration signs: a higher one cuts looser, on plain
+    distances and on S-norm scores alike."""
+    from scenarios.teach_a_sign.data import Demos
+    from scenarios.teach_a_sign.episodes import _open_sets
+
+    points, labels, groups = _circle(8)
+    calibration = Demos(labels, groups, points, [], 100.0)
+    cohort = np.random.default_rng(1).normal(0, 1, (40, 2))
+    cross = (labels[:, None] == labels[None]) & (groups[:, None] != groups[None])
+    cuts = {}
+    for recall in (0.6, 0.95):
+        plain, normed = _open_sets(_Identity(), calibration, None, calibration, cohort, 0,
+                                   recall)
+        assert np.mean(cosine_distances(points)[cross] <= plain.threshold) == \
+            pytest.approx(recall, abs=0.02)
+        assert normed.cohort is not None and normed is not plain
+        cuts[recall] = plain.threshold, normed.threshold
+    assert cuts[0.95][0] > cuts[0.6][0] and cuts[0.95][1] > cuts[0.6][1]
+
 def test_the_pseudo_signs_train_with_far_positives_unless_told_to_draw_at_random() -> None:
     prototype = preset_embedder().build(seed=0)
     far = vocabulary_embedder(prototype, "farthest")
