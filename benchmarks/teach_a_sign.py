@@ -15,7 +15,8 @@
 - `--default-embedder`: training the network `hri teach` gives a new library (the broad
   pseudo-sign vocabulary, on up to two threads, as a cold cache does) with its far
   positives, beside the same training with random positives and the 120 s target, and
-  the share of it that draws the vocabulary (one core) beside the network's training
+  the share of it that draws the vocabulary (as many processes as the network has
+  threads, beside one process) beside the network's training
 
 Conditions (load average, cores, CPU seconds) are measured, see `benchmarks/_common.py`.
 Never asserted in tests.
@@ -37,6 +38,7 @@ from pathlib import Path
 # (the repository root goes first instead, for `benchmarks._common`)
 sys.path[:] = [str(Path(__file__).resolve().parents[1])] + [
     p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # as `make bench` runs it: no BLAS pool
 
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
@@ -140,11 +142,14 @@ def protocol(full: bool) -> dict:
 def default_embedder() -> dict:
     """`train_embedder` with far positives and with random ones, one after the other, and
     what of that time drawing its pseudo-sign vocabulary takes (`default_vocabulary`,
-    timed on its own first), beside the rest: the network's training."""
+    timed on its own first, on as many processes as the network has threads, beside one
+    process), beside the rest: the network's training."""
     threads = min(2, len(os.sched_getaffinity(0)))
-    start = time.perf_counter()
-    default_vocabulary()
-    seconds = {"vocabulary": time.perf_counter() - start}
+    seconds = {}
+    for workers, name in ((1, "vocabulary_serial"), (threads, "vocabulary")):
+        start = time.perf_counter()
+        default_vocabulary(workers=workers)
+        seconds[name] = time.perf_counter() - start
     for positives in ("random", "farthest"):
         start = time.perf_counter()
         train_embedder(threads=threads, positives=positives)
@@ -156,7 +161,9 @@ def default_embedder() -> dict:
             "default_embedder_target": ratio(seconds["farthest"], 120.0, "seconds",
                                              "target_s"),
             "default_embedder_vocabulary": ratio(seconds["vocabulary"], network, "seconds",
-                                                 "network_s")}
+                                                 "network_s"),
+            "default_embedder_vocabulary_workers": ratio(
+                seconds["vocabulary"], seconds["vocabulary_serial"], "seconds", "one_process_s")}
 
 
 def main(full: bool, protocol_too: bool = True, embedder_too: bool = False) -> dict:

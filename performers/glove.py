@@ -27,6 +27,7 @@ from performers.signs import (
     SIGNS,
     Sign,
     palm_rotation,
+    repeated,
 )
 from sensors.bvh import BvhMotion, write_bvh
 
@@ -57,8 +58,7 @@ class GloveSession:
 
 def _rest(n: int, p: Performer) -> tuple[np.ndarray, Rotation, np.ndarray]:
     loc = np.repeat(np.asarray(REST_LOCATION)[None] * p.arm_cm, n, 0)
-    return loc, Rotation.concatenate([palm_rotation(REST_PALM)] * n), np.tile(REST_HANDSHAPE,
-                                                                             (n, 1))
+    return loc, repeated(palm_rotation(REST_PALM), n), np.tile(REST_HANDSHAPE, (n, 1))
 
 
 def _blend(a: tuple, b: tuple, n: int) -> tuple[np.ndarray, Rotation, np.ndarray]:
@@ -93,9 +93,34 @@ def _glove(p: Performer, loc: np.ndarray, rot: Rotation, flex: np.ndarray, fps: 
     return loc + drift + tremor, measured_rot, flex_out
 
 
-def record_session(p: Performer, signs: list[Sign], session: int, rng: np.random.Generator,
-                   fps: float = 60.0, bad_rate: float = 0.12) -> GloveSession:
-    """One session: `signs` in the given order, each once, with rests between them."""
+@dataclass
+class GloveTake:
+    """A session as the glove measured it (wrist cm rel. shoulder, hand rotation, five
+    flexions, hips cm, per frame), every random draw made: `recorded()` is the rest of
+    the way to a BVH, deterministic, so it can run anywhere once the draws are made in
+    order (`generate_takes`)."""
+
+    performer: str
+    session: int
+    height_cm: float
+    fps: float
+    wrist: np.ndarray
+    hand: Rotation
+    flexion: np.ndarray
+    hips: np.ndarray
+    demos: list[DemoTruth]
+
+    def recorded(self) -> GloveSession:
+        """The session as Axis Neuron exports it: the whole skeleton's BVH motion."""
+        motion = arm_motion(self.height_cm, self.wrist, self.hand, self.flexion,
+                            1 / self.fps, self.hips)
+        return GloveSession(self.performer, self.session, motion, self.demos)
+
+
+def act_session(p: Performer, signs: list[Sign], session: int, rng: np.random.Generator,
+                fps: float = 60.0, bad_rate: float = 0.12) -> GloveTake:
+    """One session's draws: `signs` in the given order, each once, with rests between
+    them, as the glove measures them."""
     pieces: list[tuple[np.ndarray, Rotation, np.ndarray]] = [_rest(int(fps * 1.0), p)]
     demos, glitches, frame = [], [], len(pieces[0][0])
     for s in signs:
@@ -121,29 +146,44 @@ def record_session(p: Performer, signs: list[Sign], session: int, rng: np.random
         loc[span] += rng.normal(0, 1, 3) / np.sqrt(3) * 0.6 * p.arm_cm
     hips = np.array([0.0, 90.0 * p.height_cm / 170.0, 0.0]) + np.cumsum(
         rng.normal(0, 0.02, (len(loc), 3)), axis=0)
-    motion = arm_motion(p.height_cm, loc, rot, flex, 1 / fps, hips)
-    return GloveSession(p.ident, session, motion, demos)
+    return GloveTake(p.ident, session, p.height_cm, fps, loc, rot, flex, hips, demos)
 
 
-def generate_corpus(performers: int = 12, repeats: int = 3, seed: int = 0, fps: float = 60.0,
-                    bad_rate: float = 0.12, variability: float = 1.0,
-                    signs: tuple[Sign, ...] = SIGNS, per_session: int = 0
-                    ) -> list[GloveSession]:
+def record_session(p: Performer, signs: list[Sign], session: int, rng: np.random.Generator,
+                   fps: float = 60.0, bad_rate: float = 0.12) -> GloveSession:
+    """One session (`act_session`) recorded as BVH."""
+    return act_session(p, signs, session, rng, fps, bad_rate).recorded()
+
+
+def generate_takes(performers: int = 12, repeats: int = 3, seed: int = 0, fps: float = 60.0,
+                   bad_rate: float = 0.12, variability: float = 1.0,
+                   signs: tuple[Sign, ...] = SIGNS, per_session: int = 0
+                   ) -> list[GloveTake]:
     """Every performer signs every sign `repeats` times in a shuffled order per repeat,
     cut into sessions of `per_session` signs (0: one session per repeat); a long
-    vocabulary needs the cut, or the glove's drift would wander for an hour."""
+    vocabulary needs the cut, or the glove's drift would wander for an hour. One random
+    stream in order, so the sessions are the same however their recording is spread
+    over processes afterwards."""
     rng = np.random.default_rng(seed)
     people = make_performers(performers, rng, variability)
-    sessions = []
+    takes = []
     for p in people:
         for k in range(repeats):
             order = [signs[i] for i in rng.permutation(len(signs))]
             size = per_session if per_session > 0 else len(order)
             for j in range(0, len(order), size):
                 number = k * -(-len(order) // size) + j // size + 1
-                sessions.append(record_session(p, order[j:j + size], number, rng, fps,
-                                               bad_rate))
-    return sessions
+                takes.append(act_session(p, order[j:j + size], number, rng, fps, bad_rate))
+    return takes
+
+
+def generate_corpus(performers: int = 12, repeats: int = 3, seed: int = 0, fps: float = 60.0,
+                    bad_rate: float = 0.12, variability: float = 1.0,
+                    signs: tuple[Sign, ...] = SIGNS, per_session: int = 0
+                    ) -> list[GloveSession]:
+    """`generate_takes`' sessions recorded as BVH, here."""
+    return [t.recorded() for t in generate_takes(performers, repeats, seed, fps, bad_rate,
+                                                 variability, signs, per_session)]
 
 
 def write_corpus(sessions: list[GloveSession], out_dir: str | Path, split: bool = False

@@ -14,6 +14,7 @@ Bye/Purple, Green/Blue, True/False) so the task is not trivial.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -108,13 +109,22 @@ def sign(name: str) -> Sign:
     raise KeyError(name)
 
 
+@cache
 def palm_rotation(palm: str) -> Rotation:
     """Hand rotation (body frame) whose fingers (+x of the hand) and palm normal (−z of the
-    hand) point as named; the hand's own frame: x along the fingers, z out of the back."""
+    hand) point as named; the hand's own frame: x along the fingers, z out of the back.
+    Made once per palm: every take's every frame starts from one (a single rotation
+    cannot be changed in place)."""
     fingers, normal = (np.asarray(v, float) for v in PALMS[palm])
     back = -normal
     side = np.cross(back, fingers)
     return Rotation.from_matrix(np.stack([fingers, side, back], axis=1))
+
+
+def repeated(rotation: Rotation, n: int) -> Rotation:
+    """`n` copies of one rotation, bit for bit `Rotation.concatenate([rotation] * n)` at a
+    tenth of its cost (that concatenation reads each copy's quaternion in turn)."""
+    return Rotation.concatenate([rotation])[np.zeros(n, dtype=int)]
 
 
 def _smoothstep(u: np.ndarray) -> np.ndarray:
@@ -131,7 +141,7 @@ def sign_trajectory(s: Sign, u: np.ndarray, amplitude: float = 1.0
     u = np.clip(np.asarray(u, float), 0, 1)
     start = np.asarray(LOCATIONS[s.location], float)
     location = np.repeat(start[None], len(u), axis=0)
-    rotation = Rotation.concatenate([palm_rotation(s.palm)] * len(u))
+    rotation = repeated(palm_rotation(s.palm), len(u))
     shape = np.asarray(HANDSHAPES[s.handshape], float)
     flexion = np.repeat(shape[None], len(u), axis=0)
     vec = np.asarray(s.vector, float)

@@ -9,13 +9,15 @@ each remaining demonstration's state image and raw 12-channel series. Auslan: ev
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from common.errors import UserError
-from performers.glove import generate_corpus
+from executors import Executor, map_jobs
+from performers.glove import GloveTake, generate_takes
 from performers.pseudo_signs import pseudo_signs
 from performers.signs import SIGNS, Sign
 from recognizers.drift import normalise_sessions, velocity_series
@@ -91,51 +93,79 @@ def _pack(tracks: list[HandTrack], labels: list[str], groups: list[str], fps: fl
                  [t.series for t in tracks] if both else None)
 
 
+@dataclass(frozen=True)
+class SessionRead:
+    """One session read back: its kept demonstrations, and what its cut and its bad-take
+    rule found against the generator's truth (counts the corpus adds up)."""
+
+    performer: str
+    tracks: list[HandTrack]
+    labels: list[str]
+    counts: dict[str, int]
+
+
+def read_session(take: GloveTake) -> SessionRead:
+    """`take` recorded as BVH, read back through the path a real Axis Neuron file takes,
+    cut into demonstrations, scored against its truth and rid of its bad takes.
+    Deterministic and module level, so an executor's workers can read sessions while
+    this process draws the next (`synthetic_demos`)."""
+    s = take.recorded()
+    track = track_from_bvh(s.motion)
+    found = segment(track)
+    truth = [(d.start, d.end) for d in s.demos]
+    matches = match_segments(found, truth, int(SEGMENT_TOLERANCE_S * take.fps))
+    reasons = bad_reasons(track, found)
+    counts = {"found": len(found), "truth": len(truth),
+              "matched": sum(m is not None for m in matches),
+              "truly_bad": sum(bool(d.bad) for d in s.demos),
+              "dropped": sum(bool(r) for r in reasons), "dropped_bad": 0}
+    tracks, labels = [], []
+    for demo, k in zip(s.demos, matches, strict=True):
+        if k is None:
+            continue
+        if reasons[k]:
+            counts["dropped_bad"] += bool(demo.bad)
+            continue
+        tracks.append(track.cut(*found[k]))
+        labels.append(demo.sign)
+    return SessionRead(s.performer, tracks, labels, counts)
+
+
 def synthetic_demos(performers: int = 12, repeats: int = 3, seed: int = 0,
                     bad_rate: float = 0.12, variability: float = 1.0,
                     fps: float = 60.0, signs: tuple[Sign, ...] = SIGNS,
-                    per_session: int = 0) -> Demos:
+                    per_session: int = 0, executor: Executor | None = None) -> Demos:
     """Generate, segment and filter the synthetic corpus (see module docstring); `signs`
-    is the vocabulary (the 16 paper signs unless told), `per_session` signs a session."""
-    sessions = generate_corpus(performers, repeats, seed, fps, bad_rate, variability, signs,
-                               per_session)
-    tracks, labels, groups = [], [], []
-    found_total = truth_total = matched_total = 0
-    dropped = dropped_bad = truly_bad = 0
-    for s in sessions:
-        track = track_from_bvh(s.motion)
-        found = segment(track)
-        truth = [(d.start, d.end) for d in s.demos]
-        matches = match_segments(found, truth, int(SEGMENT_TOLERANCE_S * fps))
-        reasons = bad_reasons(track, found)
-        found_total += len(found)
-        truth_total += len(truth)
-        matched_total += sum(m is not None for m in matches)
-        truly_bad += sum(bool(d.bad) for d in s.demos)
-        dropped += sum(bool(r) for r in reasons)
-        for demo, k in zip(s.demos, matches, strict=True):
-            if k is None:
-                continue
-            if reasons[k]:
-                dropped_bad += bool(demo.bad)
-                continue
-            tracks.append(track.cut(*found[k]))
-            labels.append(demo.sign)
-            groups.append(s.performer)
-    precision, recall = precision_recall(found_total, truth_total, matched_total)
-    bad_p, bad_r = precision_recall(dropped, truly_bad, dropped_bad)
+    is the vocabulary (the 16 paper signs unless told), `per_session` signs a session.
+    The sessions are drawn here, in order, and read (`read_session`, two thirds of the
+    time) on `executor` when given: the same demonstrations bit for bit either way."""
+    takes = generate_takes(performers, repeats, seed, fps, bad_rate, variability, signs,
+                           per_session)
+    reads = ([read_session(t) for t in takes] if executor is None else
+             map_jobs(executor, read_session, [(t,) for t in takes], label="session"))
+    total: Counter[str] = Counter()
+    for r in reads:
+        total.update(r.counts)
+    precision, recall = precision_recall(total["found"], total["truth"], total["matched"])
+    bad_p, bad_r = precision_recall(total["dropped"], total["truly_bad"],
+                                    total["dropped_bad"])
     stats = {"segmentation.precision": precision, "segmentation.recall": recall,
              "bad_rule.precision": bad_p, "bad_rule.recall": bad_r,
-             "demos.generated": float(truth_total), "demos.kept": float(len(tracks))}
-    return _pack(tracks, labels, groups, fps, stats)
+             "demos.generated": float(total["truth"]),
+             "demos.kept": float(sum(len(r.tracks) for r in reads))}
+    return _pack([t for r in reads for t in r.tracks], [lab for r in reads for lab in r.labels],
+                 [r.performer for r in reads for _ in r.tracks], fps, stats)
 
 
 def pseudo_demos(count: int, performers: int, repeats: int = 1, seed: int = 0,
-                 bad_rate: float = 0.12, variability: float = 1.0) -> Demos:
+                 bad_rate: float = 0.12, variability: float = 1.0,
+                 executor: Executor | None = None) -> Demos:
     """The same performers (same seed) signing `count` pseudo-signs instead of the paper's
-    16, 16 to a session: the broad training vocabulary of `performers.pseudo_signs`."""
+    16, 16 to a session: the broad training vocabulary of `performers.pseudo_signs`
+    (sessions read on `executor` as `synthetic_demos` says)."""
     return synthetic_demos(performers, repeats, seed, bad_rate, variability,
-                           signs=pseudo_signs(count, seed), per_session=len(SIGNS))
+                           signs=pseudo_signs(count, seed), per_session=len(SIGNS),
+                           executor=executor)
 
 
 def auslan_demos(data_dir: str, hand: str = "right", signs: tuple[str, ...] | None = None,
@@ -179,7 +209,7 @@ def write_glove_recordings(out: str, performers: int = 12, repeats: int = 3, see
     """Synthetic performers' glove sessions as BVH files in `out` (`hri data glove`), the
     same generator the synthetic dataset reads; `split` also writes each demonstration
     as its own file. Returns what was written."""
-    from performers.glove import write_corpus
+    from performers.glove import generate_corpus, write_corpus
 
     if performers < 1 or repeats < 1:
         raise UserError("--performers and --repeats must be at least 1")

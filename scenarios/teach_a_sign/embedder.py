@@ -22,12 +22,14 @@ from typing import Any
 import recognizers
 from common.errors import UserError
 from common.settings import cache_dir, write_cache_file
+from executors import Executor, make_executor
 from executors.auto import free_cores
 from executors.jobs import torch_threads
 from recognizers.score_norm import CohortNorm
 from scenarios.components import Component
 from scenarios.config import build_config
 from scenarios.teach_a_sign.config import PRESETS, TeachASignConfig
+from scenarios.teach_a_sign.data import read_session
 from scenarios.teach_a_sign.library import SignLibrary
 from scenarios.teach_a_sign.protocol import train_fold
 from scenarios.teach_a_sign.unseen import (
@@ -60,13 +62,22 @@ def preset_embedder(preset: str = DEFAULT_PRESET) -> Component:
 
 
 def default_vocabulary(seed: int = 0, performers: int = 6, vocabulary: int | None = None,
-                       signers: int = SIGNERS) -> Vocabulary:
+                       signers: int = SIGNERS, workers: int = 1) -> Vocabulary:
     """The pseudo-sign demonstrations `train_embedder` trains on and calibrates with,
-    drawn as `DRAW` says: generating them is a part of a cold cache's wait of its own
-    (one core, while the network trains on two)."""
-    return vocabulary_split(_count(vocabulary), performers, DRAW["vocabulary_repeats"], seed,
-                            DRAW["validation_fraction"], DRAW["bad_rate"],
-                            DRAW["variability"], signers=signers, velocity=DRAW["velocity"])
+    drawn as `DRAW` says: generating them is a part of a cold cache's wait of its own.
+    With `workers` > 1 a local pool of that many processes reads the sessions back while
+    this one draws them (`data.synthetic_demos`): the same demonstrations, sooner."""
+    def draw(executor: Executor | None) -> Vocabulary:
+        return vocabulary_split(_count(vocabulary), performers, DRAW["vocabulary_repeats"],
+                                seed, DRAW["validation_fraction"], DRAW["bad_rate"],
+                                DRAW["variability"], signers=signers,
+                                velocity=DRAW["velocity"], executor=executor)
+
+    if workers <= 1:
+        return draw(None)
+    with make_executor("local", workers=workers) as executor:
+        executor.prestart((read_session.__module__,))  # starts while the draws are made
+        return draw(executor)
 
 
 def train_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
@@ -83,9 +94,9 @@ def train_embedder(spec: Component | None = None, seed: int = 0, performers: int
     Trained on `threads` torch threads: one gives the network a scenario run's
     strict-unseen protocol trains (each of its folds has one thread), bit for bit; more
     give the same recipe sooner, with float rounding of their own (same threads, same
-    bits)."""
+    bits); the vocabulary is read on as many processes (`default_vocabulary`)."""
     spec = spec or preset_embedder()
-    v = default_vocabulary(seed, performers, vocabulary, signers)
+    v = default_vocabulary(seed, performers, vocabulary, signers, workers=threads)
     d = v.demos
     with torch_threads(threads):
         model = train_fold(vocabulary_embedder(spec.build(seed=seed), positives),

@@ -54,14 +54,16 @@ from scenarios.teach_a_sign.unseen import (
 )
 
 
-def load_demos(c: TeachASignConfig) -> Demos:
+def load_demos(c: TeachASignConfig, executor: Executor | None = None) -> Demos:
+    """The run's demonstrations; synthetic sessions are read on `executor` when given."""
     if c.dataset == "auslan":
         demos = auslan_demos(str(data_dir(c.data_dir or None)), c.hand, drift=c.drift,
                              velocity=c.velocity)
         if c.auslan_signs > 0:
             demos = demos.subset(np.isin(demos.labels, demos.classes[:c.auslan_signs]))
         return demos
-    demos = synthetic_demos(c.performers, c.repeats, c.seed, c.bad_rate, c.variability)
+    demos = synthetic_demos(c.performers, c.repeats, c.seed, c.bad_rate, c.variability,
+                            executor=executor)
     return demos.with_velocity() if c.velocity else demos
 
 
@@ -105,7 +107,8 @@ def run(config: TeachASignConfig, events: Events,
     """Every protocol's folds as jobs on `execution`'s executor (serial by default).
 
     The executor's workers start first and warm up (imports, the embedder's `warm_up`)
-    while this process generates the data and the baselines' distances.
+    while this process draws the data; they read the synthetic sessions back, then this
+    process computes the baselines' distances.
     """
     torch.set_num_threads(1)
     c = config
@@ -114,7 +117,7 @@ def run(config: TeachASignConfig, events: Events,
     prototype = c.embedder.build(seed=c.seed)
     with (execution or Execution()).make() as executor:
         executor.prestart((train_fold.__module__, type(prototype).__module__))
-        demos = load_demos(c)
+        demos = load_demos(c, executor)
         events.log(f"{len(demos)} demonstrations of {len(demos.classes)} signs"
                    + (_sessions(demos) if c.dataset == "auslan" else ""))
         events.check_cancelled()
@@ -127,7 +130,8 @@ def run(config: TeachASignConfig, events: Events,
             events.log(f"strict-unseen: {c.vocabulary} pseudo-signs to train on")
             vocabulary = vocabulary_split(c.vocabulary, c.performers, c.vocabulary_repeats,
                                           c.seed, c.validation_fraction, c.bad_rate,
-                                          c.variability, velocity=c.velocity)
+                                          c.variability, velocity=c.velocity,
+                                          executor=executor)
         bound = vocabulary is not None and c.episode_bound and c.episodes > 0
         persons = people(demos) if bound else []  # one bound network each
         total = (sum(len(v) for v in plan.values()) + (vocabulary is not None)

@@ -24,6 +24,7 @@ import numpy as np
 from sklearn.base import clone
 
 from common.errors import UserError
+from executors import Executor
 from recognizers.metrics import cosine_distances
 from recognizers.score_norm import CohortNorm
 from scenarios.teach_a_sign.config import RECALL
@@ -54,13 +55,15 @@ class Vocabulary:
 
 def vocabulary_split(count: int, performers: int, repeats: int, seed: int,
                      fraction: float, bad_rate: float = 0.12, variability: float = 1.0,
-                     signers: int = SIGNERS, velocity: bool = False) -> Vocabulary:
+                     signers: int = SIGNERS, velocity: bool = False,
+                     executor: Executor | None = None) -> Vocabulary:
     """`count` pseudo-signs by the run's `performers` and more people, `signers` in all
     (when that is more); `fraction` of the pseudo-signs (not of their demonstrations)
     validate, so early stopping and the open-set threshold see signs the network never
-    trained on, as the paper signs will be; `velocity` as `Demos.with_velocity`."""
+    trained on, as the paper signs will be; `velocity` as `Demos.with_velocity`; the
+    sessions are read on `executor` when given (`data.synthetic_demos`)."""
     demos = pseudo_demos(count, max(performers, signers), repeats, seed, bad_rate,
-                         variability)
+                         variability, executor)
     if velocity:  # the same input as the paper signs it will be tested on
         demos = demos.with_velocity()
     classes = np.array(demos.classes)

@@ -93,3 +93,20 @@ def test_same_seed_same_sessions() -> None:
     b = generate_corpus(performers=1, repeats=1, seed=7)
     np.testing.assert_array_equal(a[0].motion.values, b[0].motion.values)
     assert a[0].demos == b[0].demos
+
+
+def test_sessions_read_on_a_pool_are_the_ones_read_here_bit_for_bit() -> None:
+    """The draws stay in one process and order; only the deterministic reading moves."""
+    from executors import make_executor
+    from scenarios.teach_a_sign.data import synthetic_demos
+
+    here = synthetic_demos(performers=2, repeats=1, seed=5, bad_rate=0.3)
+    with make_executor("local", workers=2) as executor:
+        pooled = synthetic_demos(performers=2, repeats=1, seed=5, bad_rate=0.3,
+                                 executor=executor)
+    np.testing.assert_array_equal(pooled.images, here.images)
+    assert list(pooled.labels) == list(here.labels)
+    assert list(pooled.groups) == list(here.groups)
+    assert pooled.stats == here.stats and here.stats["bad_rule.recall"] > 0
+    for a, b in zip(pooled.series, here.series, strict=True):
+        np.testing.assert_array_equal(a, b)
