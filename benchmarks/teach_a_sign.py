@@ -84,7 +84,7 @@ def training(rng: np.random.Generator, repeats: int = 5) -> dict:
     y = np.arange(380) % 15
     model = TripletCNN(max_epochs=1, negative_pool=8, precision="float32").fit(X, y, X, y)
     tx = model._tensor(X)
-    triplets = model._mine(tx, y, _class_members(y), rng, 1)
+    triplets = model._mine(model._embed(tx, autocast=True), y, _class_members(y), rng, 1)
     layouts = {}
     for name, layout in (("", torch.contiguous_format), ("_channels_last",
                                                          torch.channels_last)):

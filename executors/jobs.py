@@ -20,6 +20,8 @@ from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
+from threadpoolctl import threadpool_limits
+
 from common.events import Cancelled, Events
 
 THREAD_ENV = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS")
@@ -130,16 +132,27 @@ def limit_threads() -> None:
 
 @contextlib.contextmanager
 def torch_threads(threads: int) -> Iterator[None]:
-    """Run the block on `threads` torch threads (at least one), then give this process
-    back the count it had: a job that must match a pool worker's bits runs on one."""
+    """Run the block on `threads` torch threads (at least one) with torch's deterministic
+    kernels, then give this process back what it had: a job that must match a pool
+    worker's bits runs on one. On two threads, a gather's backward (`index_put_` with
+    accumulate: the triplet CNN's batch of distinct images) otherwise adds repeated rows
+    in an order that changes run to run, and so do the weights; on one thread the
+    kernels give the bits they always gave. Kernels without a deterministic form warn.
+    numpy's BLAS gets one thread meanwhile: its idle pool spins on the cores torch's
+    threads need."""
     import torch
 
     before = torch.get_num_threads()
+    mode = (torch.are_deterministic_algorithms_enabled(),
+            torch.is_deterministic_algorithms_warn_only_enabled())
     torch.set_num_threads(max(1, threads))
+    torch.use_deterministic_algorithms(True, warn_only=True)
     try:
-        yield
+        with threadpool_limits(limits=1, user_api="blas"):
+            yield
     finally:
         torch.set_num_threads(before)
+        torch.use_deterministic_algorithms(mode[0], warn_only=mode[1])
 
 
 def preload(modules: Sequence[str]) -> None:

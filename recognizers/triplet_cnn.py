@@ -195,7 +195,8 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         self.history_: dict[str, list[float]] = {"train_loss": [], "val_loss": [], "lr": []}
         classes, val_classes = _class_members(y), _class_members(y_val)
         for epoch in range(self.max_epochs):
-            triplets = self._mine(tx, y, classes, rng, self.anchor_repeats)
+            triplets = self._mine(self._embed(tx, autocast=True), y, classes, rng,
+                                  self.anchor_repeats)
             losses = self._train_epoch(tx, triplets, optimizer, cancelled)
             val_loss = self._loss(tv, y_val, val_classes, np.random.default_rng(self.seed + 1))
             self.history_["train_loss"].append(float(np.mean(losses)))
@@ -278,7 +279,7 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         self.model_.train(was_training)
         return out.numpy()
 
-    def _mine(self, t: torch.Tensor, y: np.ndarray, classes: dict, rng: np.random.Generator,
+    def _mine(self, emb: np.ndarray, y: np.ndarray, classes: dict, rng: np.random.Generator,
               repeats: int) -> np.ndarray:
         """(anchor, positive, negative) index rows: the positive a random take of the
         anchor's class (`positive_pool` 1, the paper) or the farthest of its candidates,
@@ -292,8 +293,8 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
         the embedding chases (leave-one-performer-out 16-way 0.915 → 0.777), so the
         paper's random positive stays the default. `classes` maps a label to its members
         and non-members (`_class_members`), built once per fit, so an anchor costs its
-        random draws and one row lookup."""
-        dist = cosine_distances(self._embed(t, autocast=True))
+        random draws and one row lookup; `emb` is `_embed(images, autocast=True)`."""
+        dist = cosine_distances(emb)
         rows = []
         anchors = np.concatenate([rng.permutation(len(y)) for _ in range(repeats)])
         for a in anchors:
@@ -319,12 +320,13 @@ class TripletCNN(ClassifierMixin, TransformerMixin, BaseEstimator):
 
     def _loss(self, t: torch.Tensor, y: np.ndarray, classes: dict,
               rng: np.random.Generator) -> float:
-        triplets = self._mine(t, y, classes, rng, 1)
+        emb = self._embed(t, autocast=True)  # mined and scored: embedded once
+        triplets = self._mine(emb, y, classes, rng, 1)
         if len(triplets) == 0:
             return 0.0
-        emb = torch.from_numpy(self._embed(t, autocast=True))
         a, p, n = triplets.T
-        return float(triplet_loss(emb[a], emb[p], emb[n], self.margin))
+        e = torch.from_numpy(emb)
+        return float(triplet_loss(e[a], e[p], e[n], self.margin))
 
     # -- using it ---------------------------------------------------------------------------
     def transform(self, X: np.ndarray) -> np.ndarray:

@@ -89,11 +89,12 @@ def test_positives_are_the_farthest_of_their_pool_or_random_as_in_the_paper(tmp_
     X, y = TripletCNN.example_data(1)
     model = TripletCNN(width=4, max_epochs=2, learning_rate=0.05, positive_pool=0).fit(X, y)
     t, classes = model._tensor(X), _class_members(y)
-    dist = cosine_distances(model._embed(t, autocast=True))  # what mining sees
+    emb = model._embed(t, autocast=True)  # what mining sees
+    dist = cosine_distances(emb)
     farthest = []
     for pool in (0, 1):
         model.positive_pool = pool
-        rows = model._mine(t, y, classes, np.random.default_rng(0), 1)
+        rows = model._mine(emb, y, classes, np.random.default_rng(0), 1)
         assert len(rows) == len(y) and (y[rows[:, 0]] == y[rows[:, 1]]).all()
         farthest.append([dist[a, p] == max(dist[a, q] for q in classes[y[a]][0] if q != a)
                          for a, p, _ in rows])
@@ -175,6 +176,23 @@ def test_precision_is_checked_resolved_and_bfloat16_trains_deterministically() -
     assert a.transform(X).dtype == np.float32
     f32 = TripletCNN(**(kw | {"precision": "float32"})).fit(X, y)
     np.testing.assert_allclose(a.transform(X), f32.transform(X), atol=0.05)
+
+
+def test_two_threads_train_the_same_weights_every_time() -> None:
+    """`hri teach`'s cold cache trains on two threads: without deterministic kernels the
+    gather's backward adds repeated rows in a varying order (here 3 pairs in 5 differed)."""
+    from executors.jobs import torch_threads
+
+    X, y = TripletCNN.example_data(1)
+    kw = dict(width=8, max_epochs=4, learning_rate=0.05, derivatives=True, negative_pool=8,
+              anchor_repeats=3, positive_pool=0, margin=0.3, precision="float32")
+    threads = torch.get_num_threads()
+    with torch_threads(2):
+        first = TripletCNN(**kw).fit(X, y).transform(X)
+        for _ in range(2):
+            np.testing.assert_array_equal(TripletCNN(**kw).fit(X, y).transform(X), first)
+    assert not torch.are_deterministic_algorithms_enabled()  # given back afterwards
+    assert torch.get_num_threads() == threads
 
 
 def test_distinct_images_once_gives_the_stacked_batchs_update() -> None:
