@@ -107,8 +107,8 @@ class SessionRead:
 def read_session(take: GloveTake) -> SessionRead:
     """`take` recorded as BVH, read back through the path a real Axis Neuron file takes,
     cut into demonstrations, scored against its truth and rid of its bad takes.
-    Deterministic and module level, so an executor's workers can read sessions while
-    this process draws the next (`synthetic_demos`)."""
+    Deterministic and module level, so an executor's workers can read the sessions once
+    this process has drawn them all in order (`synthetic_demos`)."""
     s = take.recorded()
     track = track_from_bvh(s.motion)
     found = segment(track)

@@ -65,8 +65,8 @@ def default_vocabulary(seed: int = 0, performers: int = 6, vocabulary: int | Non
                        signers: int = SIGNERS, workers: int = 1) -> Vocabulary:
     """The pseudo-sign demonstrations `train_embedder` trains on and calibrates with,
     drawn as `DRAW` says: generating them is a part of a cold cache's wait of its own.
-    With `workers` > 1 a local pool of that many processes reads the sessions back while
-    this one draws them (`data.synthetic_demos`): the same demonstrations, sooner."""
+    With `workers` > 1 a local pool of that many processes reads the sessions back once
+    this one has drawn them (`data.synthetic_demos`): the same demonstrations, sooner."""
     def draw(executor: Executor | None) -> Vocabulary:
         return vocabulary_split(_count(vocabulary), performers, DRAW["vocabulary_repeats"],
                                 seed, DRAW["validation_fraction"], DRAW["bad_rate"],
