@@ -137,8 +137,8 @@ def synthetic_demos(performers: int = 12, repeats: int = 3, seed: int = 0,
                     per_session: int = 0, executor: Executor | None = None) -> Demos:
     """Generate, segment and filter the synthetic corpus (see module docstring); `signs`
     is the vocabulary (the 16 paper signs unless told), `per_session` signs a session.
-    The sessions are drawn here, in order, and read (`read_session`, two thirds of the
-    time) on `executor` when given: the same demonstrations bit for bit either way."""
+    The sessions are drawn here, in order, and read (`read_session`, three quarters of
+    the time) on `executor` when given: the same demonstrations bit for bit either way."""
     takes = generate_takes(performers, repeats, seed, fps, bad_rate, variability, signs,
                            per_session)
     reads = ([read_session(t) for t in takes] if executor is None else

@@ -22,7 +22,7 @@ from typing import Any
 import recognizers
 from common.errors import UserError
 from common.settings import cache_dir, write_cache_file
-from executors import Executor, make_executor
+from executors import make_executor
 from executors.auto import free_cores
 from executors.jobs import torch_threads
 from recognizers.score_norm import CohortNorm
@@ -67,17 +67,12 @@ def default_vocabulary(seed: int = 0, performers: int = 6, vocabulary: int | Non
     drawn as `DRAW` says: generating them is a part of a cold cache's wait of its own.
     With `workers` > 1 a local pool of that many processes reads the sessions back once
     this one has drawn them (`data.synthetic_demos`): the same demonstrations, sooner."""
-    def draw(executor: Executor | None) -> Vocabulary:
+    with make_executor("local" if workers > 1 else "serial", workers=workers) as executor:
+        executor.prestart((read_session.__module__,))  # starts while the draws are made
         return vocabulary_split(_count(vocabulary), performers, DRAW["vocabulary_repeats"],
                                 seed, DRAW["validation_fraction"], DRAW["bad_rate"],
                                 DRAW["variability"], signers=signers,
                                 velocity=DRAW["velocity"], executor=executor)
-
-    if workers <= 1:
-        return draw(None)
-    with make_executor("local", workers=workers) as executor:
-        executor.prestart((read_session.__module__,))  # starts while the draws are made
-        return draw(executor)
 
 
 def train_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
