@@ -17,7 +17,7 @@ from scipy.spatial.transform import Rotation
 
 from common.errors import UserError
 from executors import Executor, map_jobs
-from performers.glove import GloveTake, generate_takes
+from performers.glove import GloveTake, generate_corpus, generate_takes, write_corpus
 from performers.pseudo_signs import pseudo_signs
 from performers.signs import SIGNS, Sign
 from recognizers.drift import normalise_sessions, velocity_series
@@ -209,8 +209,6 @@ def write_glove_recordings(out: str, performers: int = 12, repeats: int = 3, see
     """Synthetic performers' glove sessions as BVH files in `out` (`hri data glove`), the
     same generator the synthetic dataset reads; `split` also writes each demonstration
     as its own file. Returns what was written."""
-    from performers.glove import generate_corpus, write_corpus
-
     if performers < 1 or repeats < 1:
         raise UserError("--performers and --repeats must be at least 1")
     if not 0 <= bad_rate <= 1 or variability < 0:
