@@ -33,12 +33,15 @@ from sklearn.utils.estimator_checks import (
 )
 
 import recognizers
+from recognizers.emg_classic import VARIANTS
 
 TINY_EMG = {"n_channels": 1, "width": 4, "epochs": 3, "scale": 1.0}
+CLASSIC = {"n_channels": 1, "n_estimators": 5}  # a small forest where there is one
 CHECK_PARAMS: dict[str, dict[str, Any]] = {
     "emg-cnn": TINY_EMG,
     "emg-td-lda": {"n_channels": 1},  # a tabular column is one channel of one sample
     "triplet-cnn": {"width": 2, "embedding_dim": 8, "max_epochs": 2},
+    **{name: CLASSIC for name in ("emg-classic", *VARIANTS)},
 }
 """Registered name → parameters of the instance the checks run on (default: `cls()`)."""
 

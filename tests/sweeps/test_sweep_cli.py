@@ -49,11 +49,31 @@ def test_local_sweep_summary_has_every_cell(local_sweep):
     assert summary["grid_keys"] == ["width"]
     assert [(r["width"], r["seeds"], r["cells_ok"]) for r in summary["rows"]] == [
         ("32", "0+1", 2), ("48", "0+1", 2)]
+    metric = "parity.uhand.max_diff_deg"
     for row in summary["rows"]:
-        assert row["parity.uhand.max_diff_deg.mean"] > 0
-        assert row["parity.uhand.max_diff_deg.sd"] == 0.0  # physics does not depend on seed
+        assert row[f"{metric}.mean"] > 0
+        assert row[f"{metric}.sd"] == 0.0  # physics does not depend on seed
+        # so the t interval over the two seeds has width 0 around the mean
+        assert row[f"{metric}.ci95_lo"] == row[f"{metric}.ci95_hi"] == row[f"{metric}.mean"]
+        assert row[f"{metric}.n"] == 2
+        assert row["wall_time_s.ci95_lo"] <= row["wall_time_s.mean"] <= row[
+            "wall_time_s.ci95_hi"]
     csv_lines = (local_sweep / "summary.csv").read_text().strip().splitlines()
-    assert len(csv_lines) == 3 and "parity.uhand.max_diff_deg.mean" in csv_lines[0]
+    assert len(csv_lines) == 3 and all(f"{metric}.{c}" in csv_lines[0]
+                                       for c in ("mean", "sd", "ci95_lo", "ci95_hi", "n"))
+    # width 48 against width 32, seed by seed, for every metric (uhand parity is not the
+    # gallery's key metric, rasa's is)
+    assert summary["paired_metrics"] == summary["metrics"]
+    paired = {r["metric"]: r for r in summary["paired"]}
+    assert set(paired) == set(summary["metrics"])
+    parity = paired[metric]
+    assert (parity["axis"], parity["width"], parity["baseline"], parity["seeds"]) == (
+        "width", "48", "32", "0+1")
+    assert parity["diff.mean"] == pytest.approx(parity["mean"] - parity["baseline_mean"])
+    assert parity["diff.ci95_lo"] == parity["diff.ci95_hi"] and parity["diff.n"] == 2
+    with (local_sweep / "paired.csv").open() as fh:
+        assert [r["metric"] for r in csv.DictReader(fh)] == [r["metric"]
+                                                             for r in summary["paired"]]
     cells = manifest(local_sweep)["cells"]
     # what the means are taken over: every cell, its seed and its own figures
     with (local_sweep / "cells.csv").open() as fh:
