@@ -2,9 +2,10 @@
 
 The machine is shared, so a wall time alone says as much about the neighbours as about
 the code. `Conditions` measures them instead of describing them: the load average when
-the benchmark started and ended, the cores this process could run on, and the CPU seconds
-it used (CPU seconds / wall seconds = cores actually obtained). `ratio` puts a figure
-beside its anchor measured in the same run, which the neighbours slow down alike.
+the benchmark started and ended, the cores this process could run on, which processor
+they are (AVX2 only, or AVX-512 bf16 and AMX too), and the CPU seconds it used (CPU
+seconds / wall seconds = cores actually obtained). `ratio` puts a figure beside its
+anchor measured in the same run, which the neighbours slow down alike.
 """
 
 from __future__ import annotations
@@ -12,6 +13,24 @@ from __future__ import annotations
 import os
 import resource
 import time
+
+
+def cpu_model() -> dict:
+    """The processor a figure was measured on: its model name and whether it has the
+    vector units torch's CPU kernels pick between (AVX2; AVX-512 bf16 and AMX)."""
+    model, flags = "unknown", set()
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                key, _, value = line.partition(":")
+                if key.strip() == "model name" and model == "unknown":
+                    model = value.strip()
+                elif key.strip() == "flags" and not flags:
+                    flags = set(value.split())
+    except OSError:
+        pass
+    return {"model": model, "avx2": "avx2" in flags, "avx512_bf16": "avx512_bf16" in flags,
+            "amx": "amx_tile" in flags}
 
 
 def cpu_seconds() -> float:
@@ -35,7 +54,7 @@ class Conditions:
         cpu = cpu_seconds() - self.cpu_start
         return {"load_average_start_end": [round(self.load_start, 2),
                                            round(os.getloadavg()[0], 2)],
-                "cores_available": len(os.sched_getaffinity(0)),
+                "cores_available": len(os.sched_getaffinity(0)), "cpu": cpu_model(),
                 "wall_s": round(wall, 2), "cpu_s": round(cpu, 2),
                 "cores_obtained": round(cpu / wall, 2) if wall > 0 else None}
 

@@ -58,11 +58,13 @@ def fit_fold(config, X, y, X_val, y_val) -> tuple[np.ndarray, float]:
 
 
 def fold_jobs() -> list[tuple]:
-    from scenarios.teach_a_sign.scenario import SCENARIO, _plan, load_demos
+    from scenarios.teach_a_sign.protocols.loco import loco_folds
+    from scenarios.teach_a_sign.run_data import RunData, load_demos
+    from scenarios.teach_a_sign.scenario import SCENARIO
 
-    config = SCENARIO.make_config("quick")
+    config = SCENARIO.make_config("standard")
     demos = load_demos(config)
-    folds = _plan(config, demos)["loco"][:FOLDS]
+    folds = loco_folds(config, RunData(config, demos, None))[:FOLDS]
     return [(config, demos.images[f.train], demos.labels[f.train], demos.images[f.val],
              demos.labels[f.val]) for f in folds]
 

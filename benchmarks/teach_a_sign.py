@@ -17,19 +17,26 @@
   positives, beside the same training with random positives and the 120 s target, and
   the share of it that draws the vocabulary (as many processes as the network has
   threads, beside one process) beside the network's training
+- `--presets`: the quick and standard presets as a user runs them (`hri run`, an empty
+  cache, a process each): `wall_time_s`, the process's wall and CPU seconds, beside the
+  estimate `hri run --plan` gives just before (`preset_seconds` in the scenario's config
+  are these figures)
 
 Conditions (load average, cores, CPU seconds) are measured, see `benchmarks/_common.py`.
 Never asserted in tests.
-`python benchmarks/teach_a_sign.py [--full | --no-protocol] [--default-embedder]`
+`python benchmarks/teach_a_sign.py [--full | --no-protocol] [--default-embedder]
+[--presets]`
 """
 
 from __future__ import annotations
 
 import copy
-import dataclasses
 import json
 import os
+import resource
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -51,6 +58,9 @@ from recognizers.triplet_cnn import TripletCNN, _class_members, bf16_supported  
 from scenarios import Events, get  # noqa: E402
 from scenarios.teach_a_sign.embedder import default_vocabulary, train_embedder  # noqa: E402
 from scenarios.teach_a_sign.library import Example, SignLibrary  # noqa: E402
+
+#: the presets `--presets` runs (the paper's takes hours, the Auslan one needs the data)
+PRESETS = ("quick", "standard")
 
 
 def _median_ms(fn, repeats: int) -> float:
@@ -118,14 +128,11 @@ def training(rng: np.random.Generator, repeats: int = 5) -> dict:
 
 
 def protocol(full: bool) -> dict:
-    """The paper preset's leave-one-class-out folds (others off), timed, beside 600 s."""
+    """The paper preset's leave-one-class-out folds (no other protocol), timed, beside
+    600 s."""
     scenario = get("teach-a-sign")
     folds = 16 if full else 1
-    off = {"strict_folds": 0, "performer_folds": 0, "episodes": 0, "vocabulary": 0}
-    known = {f.name for f in dataclasses.fields(scenario.make_config("paper"))}
-    # every protocol but leave-one-class-out off (`vocabulary`: the strict-unseen one)
-    config = scenario.make_config("paper", overrides={
-        "folds": folds, **{k: v for k, v in off.items() if k in known}})
+    config = scenario.make_config("paper", overrides={"folds": folds, "protocols": "loco"})
     parallel = full and len(os.sched_getaffinity(0)) > 1
     execution = Execution("local", workers=2) if parallel else Execution()
     start = time.perf_counter()
@@ -166,7 +173,39 @@ def default_embedder() -> dict:
                 seconds["vocabulary"], seconds["vocabulary_serial"], "seconds", "one_process_s")}
 
 
-def main(full: bool, protocol_too: bool = True, embedder_too: bool = False) -> dict:
+def presets(names: tuple[str, ...] = PRESETS) -> dict:
+    """Each preset as a user runs it — `hri --json run teach-a-sign --preset P` from an
+    empty cache, in a process of its own, `auto` executor — its `wall_time_s`, the
+    process's wall and CPU seconds (its workers' included), beside the estimate `hri run
+    --plan` gives just before it (the ±30 % target)."""
+    out = {}
+    for name in names:
+        with tempfile.TemporaryDirectory() as tmp:
+            env = {**os.environ, "HRI_CACHE_DIR": f"{tmp}/cache", "HRI_RUNS_DIR": f"{tmp}/runs"}
+            plan = json.loads(_hri(env, "--json", "run", "teach-a-sign", "--preset", name,
+                                   "--plan")[0])
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            start = time.perf_counter()
+            text, _ = _hri(env, "--json", "run", "teach-a-sign", "--preset", name)
+            wall = time.perf_counter() - start
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
+        run_s = json.loads(text)["metrics"]["wall_time_s"]
+        out[f"preset_{name}"] = {"wall_time_s": round(run_s, 1), "process_s": round(wall, 1),
+                                 "cpu_s": round(cpu, 1),
+                                 "plan": ratio(plan["estimate_seconds"], run_s, "estimate_s",
+                                               "wall_time_s")}
+    return out
+
+
+def _hri(env: dict, *args: str) -> tuple[str, str]:
+    done = subprocess.run([sys.executable, "-m", "console.cli", *args], env=env, check=True,
+                          capture_output=True, text=True)
+    return done.stdout.strip().splitlines()[-1], done.stderr
+
+
+def main(full: bool, protocol_too: bool = True, embedder_too: bool = False,
+         presets_too: bool = False) -> dict:
     conditions = Conditions()
     torch.set_num_threads(1)
     rng = np.random.default_rng(0)
@@ -197,10 +236,12 @@ def main(full: bool, protocol_too: bool = True, embedder_too: bool = False) -> d
         figures |= protocol(full)
     if embedder_too:
         figures |= default_embedder()
+    if presets_too:
+        figures |= presets()
     return figures | {"conditions": conditions.report()}
 
 
 if __name__ == "__main__":
     flags = sys.argv[1:]
     print(json.dumps(main("--full" in flags, "--no-protocol" not in flags,
-                          "--default-embedder" in flags)))
+                          "--default-embedder" in flags, "--presets" in flags)))

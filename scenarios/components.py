@@ -24,6 +24,7 @@ REGISTRIES = {
     "executor": "executors:REGISTRY",
     "agent": "scenarios.rps_match.agents:REGISTRY",
     "responder": "scenarios.rps_match.responders:REGISTRY",
+    "protocol": "scenarios.protocols:REGISTRY",  # names SCENARIO/NAME
 }
 """Registry kind → where its `Registry` lives (imported only when a field needs it)."""
 

@@ -107,6 +107,9 @@ def _checked(cls: type, f: dataclasses.Field, value: Any) -> Any:
     coerced = _coerce(cls, f.name, value)
     items = coerced if isinstance(coerced, tuple) else (coerced,)
     choices = field_choices(cls, f.name)
+    if "protocols" in f.metadata and not items:
+        raise UserError(f"field {f.name!r}: name at least one protocol "
+                        f"({', '.join(map(str, choices or ()))})")
     for item in items:
         if choices is not None and item is not None and item not in choices:
             raise UserError(f"field {f.name!r}: {item!r} is not one of "

@@ -61,6 +61,13 @@ def component_list(default: tuple[str, ...], help: str, kind: str = "recognizer"
     return dataclasses.field(default_factory=lambda: tuple(default), metadata=metadata)
 
 
+def protocol_list(default: tuple[str, ...], help: str, scenario: str) -> Any:
+    """The evaluation protocols a run does, by their registered names under `scenario`
+    (`scenarios.protocols`), in the order they report."""
+    metadata = {"help": help, "section": "protocol", "protocols": scenario}
+    return dataclasses.field(default_factory=lambda: tuple(default), metadata=metadata)
+
+
 @dataclass(frozen=True)
 class FieldDoc:
     """Everything a user is told about one field."""
@@ -88,6 +95,10 @@ def field_choices(cls: type, name: str) -> tuple | None:
     f = {f.name: f for f in dataclasses.fields(cls)}[name]
     if "choices" in f.metadata:
         return tuple(f.metadata["choices"])
+    if "protocols" in f.metadata:
+        from scenarios.protocols import names
+
+        return tuple(names(f.metadata["protocols"]))
     if "registry" in f.metadata:
         needs = f.metadata.get("needs", ())
         kind = f.metadata["registry"]

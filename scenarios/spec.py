@@ -19,10 +19,13 @@ class Scenario:
     """One scenario: its config class, its `run`, named presets and where it comes from.
 
     `run(config, events, execution)` — `execution` says where independent jobs (folds)
-    run and must not change the metrics. `key_metric` names the metric the Runs screen
-    shows; `presets` map a name to field overrides (every field still has its default);
-    `aliases` map the flat names of earlier versions (`learning_rate`) to where the value
-    lives now (`embedder.learning_rate`), so old command lines and configs keep working.
+    run and must not change the metrics. `read(config, executor, events)` reads the data
+    a run's protocols work on (what `--plan` times before it times the protocols); a
+    scenario without protocols (the robot gallery) has none. `key_metric` names the
+    metric the Runs screen shows; `presets` map a name to field overrides (every field
+    still has its default); `aliases` map the flat names of earlier versions
+    (`learning_rate`) to where the value lives now (`embedder.learning_rate`), so old
+    command lines and configs keep working.
     """
 
     name: str
@@ -35,6 +38,27 @@ class Scenario:
     key_metric: str = ""
     aliases: dict[str, str] = field(default_factory=dict)
     preset_help: dict[str, str] = field(default_factory=dict)
+    preset_seconds: dict[str, float] = field(default_factory=dict)
+    """Each preset's measured `wall_time_s` on the reference machine (docs: where)."""
+    read: Callable[[Any, Any, Events], Any] | None = None
+
+    def protocols(self) -> list[tuple[str, str]]:
+        """`(name, help)` of each registered protocol of this scenario: the default
+        config's, in its order, then the others (a plugin's)."""
+        from scenarios.protocols import describe
+
+        order = {name: k for k, name in enumerate(self.preset_protocols(None))}
+        return sorted(describe(self.name), key=lambda item: order.get(item[0], len(order)))
+
+    def preset_protocols(self, preset: str | None) -> tuple[str, ...]:
+        """The protocols a preset (None: the defaults) runs: its list less those its
+        budget turns off."""
+        config = self.make_config(preset)
+        if not hasattr(config, "protocols"):
+            return ()
+        from scenarios.protocols import selected
+
+        return tuple(p.name for p in selected(self.name, config))
 
     def make_config(
         self,

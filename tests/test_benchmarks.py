@@ -25,8 +25,9 @@ def test_conditions_are_measured_not_described():
     while time.process_time() < end:  # some CPU work of this process
         pass
     report = conditions.report()
-    assert set(report) == {"load_average_start_end", "cores_available", "wall_s", "cpu_s",
-                           "cores_obtained"}
+    assert set(report) == {"load_average_start_end", "cores_available", "cpu", "wall_s",
+                           "cpu_s", "cores_obtained"}
+    assert set(report["cpu"]) == {"model", "avx2", "avx512_bf16", "amx"}
     assert report["cpu_s"] >= 0.04 and report["cores_available"] >= 1
     assert 0 < report["cores_obtained"] <= report["cores_available"] + 0.01
     assert len(report["load_average_start_end"]) == 2

@@ -78,13 +78,15 @@ def cmd_list(args: argparse.Namespace) -> int:
 
 
 def _components(kind: str) -> dict[str, dict]:
-    """Each registered name of `kind`: whether it imports, and its docstring's first
-    paragraph (shortened)."""
+    """Each registered name of `kind`: whether it imports, and its `help` line (a
+    protocol's) or its docstring's first paragraph, shortened."""
     reg = registry(kind)
     items = {}
     for name, err in reg.status().items():
+        part = None if err else reg.load(name)
         items[name] = {"ok": err is None, "error": err,
-                       "summary": "" if err else _summary(reg.load(name).__doc__)}
+                       "summary": "" if err else _summary(getattr(part, "help", None)
+                                                          or part.__doc__)}
     return items
 
 

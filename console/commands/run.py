@@ -10,9 +10,7 @@ it is recorded beside it, under `execution` in results.json.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
-import shutil
 import sys
 import textwrap
 import threading
@@ -28,15 +26,14 @@ from rich.table import Table
 import executors
 import scenarios
 from common.errors import UserError
-from common.params import init_defaults
 from common.settings import runs_dir
+from console.commands.plan import print_plan
+from console.commands.run_help import scenario_help
 from console.run_path import TRACEBACK, Recorded, run_and_record
 from executors import Execution
-from scenarios.components import CONTEXT, fitting_names, registry
 from scenarios.events import Events
-from scenarios.fields import SECTIONS, FieldDoc, describe
+from scenarios.plan import make_plan
 from scenarios.result import Result
-from scenarios.spec import Scenario
 
 PROGRESS_EVERY_S = 5.0
 """Off a terminal, a plain progress line goes to stderr this often."""
@@ -66,6 +63,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
                    help="set one config field or component parameter (repeatable)")
     p.add_argument("--runs-dir", help="parent of run directories (default runs/)")
+    p.add_argument("--plan", action="store_true",
+                   help="print what the run would do (protocols, jobs, epochs, workers) and "
+                        "its estimated wall time here, timed on a few steps; train nothing")
     add_execution_options(p, "auto", "the scenario's independent jobs (e.g. folds)")
     p.set_defaults(handler=cmd_run, accepts_extra=True, run_parser=p)
 
@@ -260,6 +260,14 @@ def cmd_run(args: argparse.Namespace) -> int:
     config = scenario.make_config(args.preset, args.config,
                                   parse_overrides(args.set, getattr(args, "extra", [])))
     execution = execution_from(args)
+    if args.plan:
+        if scenario.read is None:
+            raise UserError(f"hri run {scenario.name} --plan: {scenario.name} has no "
+                            "protocols to plan")
+        with ConsoleEvents(scenario.name) as events:
+            plan = make_plan(scenario, config, execution, events)
+        print_plan(plan, args.json, stream_console())
+        return 0
     runs = Path(args.runs_dir) if args.runs_dir else runs_dir()
     with ConsoleEvents(scenario.name) as events:
         recorded = run_and_record(scenario, config, events, runs, execution)
@@ -285,92 +293,3 @@ def cmd_run_all(args: argparse.Namespace) -> int:
             return code
         status = status or min(code, 1)
     return status
-
-
-# -- hri run SCENARIO --help ----------------------------------------------------------------
-HELP_WIDTH = 100
-"""Help lines are wrapped to the terminal, at most this wide (80 when piped)."""
-FLAG_COLUMN = 24
-
-
-def scenario_help(scenario: Scenario, width: int | None = None) -> str:
-    """Every config field by section — type, choices or range, default, help line — with
-    each component's choices and parameters, then the presets and what each changes, and
-    the earlier flat names still accepted. All of it from the config's field metadata."""
-    width = width or min(shutil.get_terminal_size().columns, HELP_WIDTH)
-    lines = [f"{scenario.name}: {scenario.title}", *_wrap(scenario.summary, width, 0),
-             "", *_wrap("config fields (--FIELD VALUE or --set FIELD=VALUE; in a TOML file "
-                        "FIELD = VALUE, a component's parameters in its [FIELD] table):",
-                        width, 0)]
-    docs = describe(scenario.config_class)
-    needs = {f.name: f.metadata.get("needs", ())
-             for f in dataclasses.fields(scenario.config_class)}
-    for section in dict.fromkeys([*SECTIONS, *(d.section for d in docs)]):
-        shown = [d for d in docs if d.section == section]
-        if shown:
-            lines += ["", f"{section}:"]
-        for doc in shown:
-            lines += _field_lines(doc, needs[doc.name], width)
-    if scenario.presets:
-        lines += ["", "presets (--preset NAME; --config and flags override them):"]
-        for name, values in scenario.presets.items():
-            what = scenario.preset_help.get(name)
-            lines += _wrap(f"  {name}: {what}" if what else f"  {name}", width, 6)
-            lines += _wrap(", ".join(f"{k}={_show(v)}" for k, v in values.items()),
-                           width, 6, 6)
-    if scenario.aliases:
-        lines += ["", "earlier flat names, still accepted:"]
-        lines += [f"  {_flag(old)} → {_flag(new)}" if new else
-                  f"  {_flag(old)}: retired, ignored in old configs (an option of hri run now)"
-                  for old, new in scenario.aliases.items()]
-    return "\n".join(lines) + "\n"
-
-
-def _field_lines(doc: FieldDoc, needs: tuple[str, ...], width: int) -> list[str]:
-    facts = [doc.component or doc.type_name, "" if doc.component else doc.constraint(),
-             f"default {_show(doc.default)}"]
-    lines = _wrap(f"  {_flag(doc.name):<{FLAG_COLUMN - 2}} " + "; ".join(filter(None, facts)),
-                  width, FLAG_COLUMN + 1)
-    lines += _wrap(doc.help, width, 6, 6)
-    if doc.component:
-        reg = registry(doc.component)
-        fitting = fitting_names(doc.component, needs)
-        lines += _wrap(f"choices: {', '.join(fitting)} (the registered {doc.component}s"
-                       + (f" with {', '.join(needs)})" if needs else ")"), width, 8, 6)
-        lines += _wrap(f"{doc.default} parameters ({_flag(doc.name)}.PARAM VALUE):", width,
-                       8, 6)
-        cls = reg.load(doc.default)
-        ranges = getattr(cls, "param_ranges", {})
-        members = getattr(cls, "default_members", {})  # estimators, set as components
-        for param, default in init_defaults(cls).items():
-            if param in members:
-                continue
-            facts = [type(default).__name__ if default is not None else "",
-                     str(ranges[param]) if param in ranges else "",
-                     "default: the config's " + param if param in CONTEXT
-                     else f"default {_show(default)}"]
-            lines += _wrap(f"        {param.replace('_', '-'):<{FLAG_COLUMN - 8}} "
-                           + "; ".join(filter(None, facts)), width, FLAG_COLUMN + 1)
-    return lines
-
-
-def _flag(name: str) -> str:
-    return "--" + name.replace("_", "-")
-
-
-def _show(value: object) -> str:
-    if value is None:
-        return "blank"
-    if isinstance(value, bool):
-        return str(value).lower()
-    if isinstance(value, tuple | list):
-        return ",".join(map(str, value)) or '""'
-    return str(value) if value != "" else '""'
-
-
-def _wrap(text: str, width: int, indent: int, first: int | None = None) -> list[str]:
-    """`text` wrapped to `width`; continuation lines indented by `indent`, the first by
-    `first` (None: as it is)."""
-    return textwrap.wrap(text, width, initial_indent=" " * (first or 0),
-                         subsequent_indent=" " * indent, break_on_hyphens=False,
-                         break_long_words=False) or [""]

@@ -29,9 +29,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--threshold", type=float,
                    help="open-set threshold for --model (default: the one its run "
                         "calibrated for it)")
-    p.add_argument("--preset", default="quick",
+    p.add_argument("--preset", default="standard",
                    help="teach-a-sign preset whose embedder a new library trains "
-                        "(default quick)")
+                        "(default standard: the one the docs' figures are measured on)")
     p.add_argument("--set", action="append", default=[], metavar="embedder.PARAM=VALUE",
                    help="change the new library's embedder (e.g. embedder.width=16)")
     p.add_argument("--robot", default="rasa")

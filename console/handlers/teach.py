@@ -3,7 +3,7 @@
 The robot's memory is a sign library file (SQLite, `--library`, default `signs.db`). A new
 library takes its embedder from `--model` (a checkpoint in a teach-a-sign run's `models/`;
 the run gives its open set, spec and glove: `scenarios.teach_a_sign.reading`) or, without
-one, trains the scenario's embedder spec (`--preset`, default `quick`; `--set
+one, trains the scenario's embedder spec (`--preset`, default `standard`; `--set
 embedder.width=16`...) on synthetic performers first, on the free cores (about two
 minutes on two, once).
 """

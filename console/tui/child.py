@@ -10,6 +10,10 @@ writes the run directory itself; it sends every event, then the final tables and
 `done` message, in the format of `console.tui.child_protocol`. Anything the scenario or
 a C library prints goes to stderr, which the parent shows in the log. Run as
 `python -m console.tui.child`.
+
+A job without a `runs_dir` asks for the run's plan instead (`scenarios.plan.make_plan`:
+the Configure screen's wall-time estimate): the child sends one `plan` message — the
+plan, or the one line that says why there is none — and writes nothing.
 """
 
 from __future__ import annotations
@@ -24,9 +28,11 @@ from typing import BinaryIO
 
 import numpy as np
 
+from common.errors import UserError
 from console.run_path import run_and_record
 from console.tui.child_protocol import figure_to_dict, write_message
-from scenarios.events import Events, Figure
+from console.tui.session import EXECUTION
+from scenarios.events import Cancelled, Events, Figure
 
 
 class PipeEvents(Events):
@@ -77,7 +83,10 @@ def main() -> None:
     config = scenario.build(job["config"])
     events = PipeEvents(out)
     threading.Thread(target=_watch_cancel, args=(events,), daemon=True).start()
-    recorded = run_and_record(scenario, config, events, Path(job["runs_dir"]))
+    if job["runs_dir"] is None:
+        events.send(plan(scenario, config, events))
+        return
+    recorded = run_and_record(scenario, config, events, Path(job["runs_dir"]), EXECUTION)
     result = recorded.result
     for name, rows in result.tables.items():
         events.table(name, rows)
@@ -89,6 +98,21 @@ def main() -> None:
     events.send({"kind": "done", "status": result.status, "message": result.message,
                  "metrics": result.metrics, "error": recorded.error,
                  "run_dir": str(recorded.run_dir) if recorded.run_dir else None})
+
+
+def plan(scenario, config, events: Events) -> dict:
+    """The `plan` message: the plan of `config` as the TUI would run it, or why not."""
+    from scenarios.plan import make_plan
+
+    try:
+        return {"kind": "plan", "plan": make_plan(scenario, config, EXECUTION,
+                                                  events).to_dict()}
+    except Cancelled:
+        return {"kind": "plan", "error": "cancelled"}
+    except UserError as exc:
+        return {"kind": "plan", "error": str(exc)}
+    except Exception as exc:  # a bug in a protocol's steps: said in one line, not hidden
+        return {"kind": "plan", "error": f"{type(exc).__name__}: {exc}"}
 
 
 if __name__ == "__main__":

@@ -5,6 +5,11 @@ the scenario with `console.run_path.run_and_record` — so whatever happens (fin
 cancelled, a user mistake, a bug) it leaves a run directory marked with its status —
 and relays its events here, so the scenario cannot hold this process's GIL. If the child
 itself dies, the run directory is written here from the events that had arrived.
+
+`PlanJob` is the Configure screen's wall-time estimate made the same way: the child runs
+`scenarios.plan.make_plan` (it reads the data and times a few steps, seconds of work that
+would otherwise hold this process's GIL) and sends the plan back; a stale estimate is
+cancelled like a run, and killed soon after.
 """
 
 from __future__ import annotations
@@ -19,10 +24,14 @@ from typing import Any
 
 from console.run_path import KeptEvents, Recorded, record
 from console.tui.child_protocol import figure_from_dict, frame_from, read_message
+from executors import Execution
 from scenarios import Recorder, Result, Scenario
 from scenarios.config import config_to_dict
 
 KILL_AFTER_S = 20.0  # a child that ignores Cancel this long is killed
+KILL_PLAN_AFTER_S = 3.0  # an estimate has nothing to save: a stale one is killed sooner
+EXECUTION = Execution()
+"""How the TUI runs a scenario (serially, in its child process) — and so what it plans."""
 
 
 def _relay(header: dict, payload: bytes, events: KeptEvents) -> None:
@@ -39,25 +48,26 @@ def _relay(header: dict, payload: bytes, events: KeptEvents) -> None:
         events.figure(header["name"], figure_from_dict(header["figure"]))
 
 
-def _stop(process: subprocess.Popen) -> None:
-    """Ask the child to cancel; kill it if it has not ended `KILL_AFTER_S` later."""
+def _stop(process: subprocess.Popen, kill_after: float = KILL_AFTER_S) -> None:
+    """Ask the child to cancel; kill it if it has not ended `kill_after` seconds later."""
     try:
         process.stdin.write(b"cancel\n")
         process.stdin.flush()
     except (ValueError, OSError):
         return  # already gone (BrokenPipeError is an OSError)
     try:
-        process.wait(KILL_AFTER_S)
+        process.wait(kill_after)
     except subprocess.TimeoutExpired:
         process.kill()
 
 
-def _start(target: str, config: Any, runs_dir: Path) -> subprocess.Popen:
+def _start(target: str, config: Any, runs_dir: Path | None) -> subprocess.Popen:
+    """The child, given its job (`runs_dir` None: plan the run instead of running it)."""
     process = subprocess.Popen(
         [sys.executable, "-m", "console.tui.child"], stdin=subprocess.PIPE,
         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    job = {"target": target, "config": config_to_dict(config), "runs_dir": str(runs_dir),
-           "sys_path": sys.path}
+    job = {"target": target, "config": config_to_dict(config), "sys_path": sys.path,
+           "runs_dir": None if runs_dir is None else str(runs_dir)}
     process.stdin.write((json.dumps(job) + "\n").encode())
     process.stdin.flush()
     return process
@@ -105,3 +115,64 @@ def execute_in_child(scenario: Scenario, target: str, config: Any, events: Recor
                     message=done["message"])
     run_dir = Path(done["run_dir"]) if done["run_dir"] else None
     return Recorded(result, run_dir, done["error"])
+
+
+class PlanJob:
+    """One wall-time estimate of `config`, planned in a child process.
+
+    `run()` (on a worker thread) returns the plan as `Plan.to_dict()` gives it, or a dict
+    with one `error` line (a `UserError`'s message: the data lacks what a protocol needs);
+    `cancel()` (from any thread) stops it, and `run()` then returns None. `on_log` gets
+    each line the plan logs (`timing loco: one fold's epoch`).
+    """
+
+    def __init__(self, target: str, config: Any, on_log: Any = None) -> None:
+        self.target, self.config, self.on_log = target, config, on_log
+        self.cancelled = False
+        self._process: subprocess.Popen | None = None
+        self._lock = threading.Lock()
+
+    def cancel(self) -> None:
+        with self._lock:
+            self.cancelled = True
+            process = self._process
+        if process is not None and process.poll() is None:
+            threading.Thread(target=_stop, args=(process, KILL_PLAN_AFTER_S),
+                             daemon=True).start()
+
+    def run(self) -> dict | None:
+        with self._lock:
+            if self.cancelled:
+                return None
+            process = self._process = _start(self.target, self.config, None)
+        errors: list[str] = []
+        drain = threading.Thread(target=_keep_last_line, args=(process.stderr, errors),
+                                 daemon=True)
+        drain.start()
+        answer = None
+        while (message := read_message(process.stdout)) is not None:
+            header = message[0]
+            if header["kind"] == "plan":
+                answer = header
+            elif header["kind"] == "log" and self.on_log is not None:
+                self.on_log(header["message"])
+        process.wait()
+        drain.join(timeout=2)
+        for pipe in (process.stdin, process.stdout, process.stderr):
+            pipe.close()
+        if self.cancelled:
+            return None
+        if answer is None:
+            last = f": {errors[-1]}" if errors else ""
+            return {"error": f"the estimate's process ended with exit code "
+                             f"{process.returncode}{last}"}
+        return answer["plan"] if "plan" in answer else {"error": answer["error"]}
+
+
+def _keep_last_line(stream: Any, into: list[str]) -> None:
+    """Read `stream` to its end (so the child never blocks on it), keeping its last
+    non-blank line."""
+    for raw in stream:
+        line = raw.decode(errors="replace").strip()
+        if line:
+            into[:] = [line]

@@ -1,4 +1,5 @@
-"""isl-act's config: the videos, the classifier by name, the feature protocol, the robot.
+"""isl-act's config: the videos, the classifier by name, the feature protocol, the robot,
+and the protocols a run does.
 
 The classifier is a component (`--set classifier=1nn`, `[classifier]` in TOML): any
 registered recognizer with `fit` and `predict` decides the gesture from the histogram,
@@ -10,6 +11,12 @@ and what this scenario's tables compare (18 vs 36 bins and Farneback vs block ma
 taken from one shared motion pass per flow method), so a different feature extractor
 would not be a swap but a different protocol with other tables. What a researcher
 swaps on top of fixed features is the classifier.
+
+**Protocols.** `protocols` names what a run does (`scenarios/isl_act/protocols/`, one
+module each), kept in run order whatever order it is given in: `held-out-performer`,
+`held-out-illumination`, `flow-comparison`, `bin-comparison`, `robot`. The older switch
+stays: `compare_flow = false` turns `flow-comparison` off (logged), and the other flow's
+motion is then not computed, as before.
 """
 
 from __future__ import annotations
@@ -18,16 +25,21 @@ from dataclasses import dataclass
 
 from common.errors import UserError
 from common.ranges import AT_LEAST_ONE, NON_NEGATIVE, POSITIVE, Range
-from performers.isl_gestures import NAMES
+from performers.isl_gestures import NAMES, PAPER_GESTURES
 from performers.isl_signer import ILLUMINATIONS
 from performers.isl_videos import VideoSetSpec
 from recognizers.orientation_histogram import FLOW_METHODS, OrientationHistogramFeatures
 from scenarios.components import Component, make_component
-from scenarios.fields import component, component_list, setting
+from scenarios.fields import component, component_list, protocol_list, setting
 
 BIN_COUNTS = (18, 36)
 """The paper's two histogram sizes; every run scores both (table `bins_18_vs_36`)."""
 CLASSIFIER_NEEDS = ("fit", "predict")
+SCENARIO_NAME = "isl-act"
+PROTOCOLS = ("held-out-performer", "held-out-illumination", "flow-comparison",
+             "bin-comparison", "robot")
+"""The built-in protocols in run order (the illumination row follows the performer rows
+of the `accuracy` table)."""
 
 
 @dataclass(frozen=True)
@@ -56,6 +68,12 @@ class IslActConfig:
         "its defaults (one equal to classifier is scored once, as configured)",
         needs=("fit", "predict"))
 
+    protocols: tuple[str, ...] = protocol_list(
+        PROTOCOLS, "what the run does, in run order: held-out-performer (the accuracy "
+        "table, per-gesture, confusion and per-performer tables, the figures), "
+        "held-out-illumination, flow-comparison (Farneback vs block matching), "
+        "bin-comparison (18 vs 36 bins), robot (the model kept for hri classify and the "
+        "demo: held-out videos → class → action → HOAP-2 frames)", SCENARIO_NAME)
     seed: int = setting(0, "seeds every random draw (performers, camera shake)", "protocol",
                         NON_NEGATIVE)
     bins: int = setting(18, "direction histogram bins of the run's main model", "protocol",
@@ -79,6 +97,12 @@ class IslActConfig:
                                  "scenarios/isl_act/actions.toml)", "robot")
 
     def __post_init__(self) -> None:
+        if not self.protocols:
+            raise UserError("field 'protocols': name at least one protocol (choices: "
+                            f"{', '.join(PROTOCOLS)})")
+        order = {name: k for k, name in enumerate(PROTOCOLS)}  # a plugin's go last
+        object.__setattr__(self, "protocols", tuple(sorted(
+            dict.fromkeys(self.protocols), key=lambda n: order.get(n, len(order)))))
         if len(set(self.gestures)) < 2:
             raise UserError("field 'gestures': at least two different gestures are needed")
         if self.width < self.cell_width or self.height < self.cell_height:
@@ -105,8 +129,18 @@ class IslActConfig:
         return out
 
 
-PRESETS = {"quick": {"per_gesture": 4, "performers": 4, "fps": 10.0, "demo_videos": 2},
+STANDARD = {"per_gesture": 4, "performers": 4, "fps": 10.0, "demo_videos": 2}
+"""The preset the docs' figures are measured on (the `quick` preset before issue 33)."""
+QUICK = {**STANDARD, "gestures": PAPER_GESTURES, "width": 240, "height": 180, "fps": 8.0}
+"""A smoke run: the paper's own 8 gestures on smaller, fewer frames (32 videos)."""
+PRESETS = {"quick": QUICK, "standard": STANDARD,
            "paper": {"per_gesture": 10, "performers": 5}}
-PRESET_HELP = {"quick": "80 videos (20 gestures × 4, 4 performers, 10 fps): ~2 min the "
-                        "first time, then cached",
-               "paper": "the paper's set: 200 videos (20 × 10, 5 performers, 15 fps)"}
+PRESET_SECONDS = {"quick": 21.7, "standard": 102.5, "paper": 279.4}
+"""Measured `wall_time_s` from an empty cache on the 2-core reference machine, shared with
+other jobs (load 1.3–2.2 for quick, about 4 for the others; docs/isl-act.md, Presets)."""
+PRESET_HELP = {
+    "quick": "a smoke run: the paper's 8 gestures × 4 videos, 4 performers, 240×180, 8 fps "
+             "(32 videos); every table, the figures, HOAP-2 frames",
+    "standard": "80 videos (20 gestures × 4, 4 performers, 320×240, 10 fps): the docs' "
+                "figures (the quick preset before issue 33); its model is hri classify's",
+    "paper": "the paper's set: 200 videos (20 × 10, 5 performers, 320×240, 15 fps)"}

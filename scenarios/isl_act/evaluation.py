@@ -1,4 +1,5 @@
-"""isl-act's protocols: who is trained on what, and the tables that come out.
+"""What isl-act's protocols share: who is trained on what, the tables that come out, and
+the held-out-performer cells several protocols score.
 
 * **Held-out performer** (the run's main accuracy): leave-one-performer-out
   (`sklearn.model_selection.LeaveOneGroupOut`), so a test performer is never seen in
@@ -6,11 +7,18 @@
 * **Held-out illumination**: for every (performer p, light l) the model is trained on the
   videos of *other* performers under *other* lights and tested on p under l — neither the
   person nor the light was seen.
+
+A *cell* is one (flow method, bin count, classifier) scored under held-out performer: one
+keyed training (`cell_key`) whose job returns every video's prediction. The
+`held-out-performer` protocol scores every cell, `flow-comparison` and `bin-comparison`
+a few of the same (`CellProtocol`), so each cell is trained once whichever run them.
 """
 
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 from sklearn.base import BaseEstimator, clone
@@ -18,7 +26,19 @@ from sklearn.decomposition import PCA
 from sklearn.metrics import confusion_matrix
 from sklearn.model_selection import LeaveOneGroupOut, cross_val_predict
 
-from scenarios.events import Figure
+from executors import Job
+from scenarios import protocols as registry
+from scenarios.components import Component
+from scenarios.events import Events, Figure
+from scenarios.isl_act.config import SCENARIO_NAME, IslActConfig
+from scenarios.isl_act.data import IslData
+from scenarios.protocols import Protocol, Step, Training
+from scenarios.result import Result
+
+Cell = tuple[str, int, str]
+"""(flow method, bins, classifier name)."""
+CELL_WEIGHT = 0.01
+"""A cell's training is a few milliseconds: it goes after the heavy jobs of a batch."""
 
 
 def held_out_performer(X: np.ndarray, y: np.ndarray, performers: np.ndarray,
@@ -41,6 +61,93 @@ def held_out_illumination(X: np.ndarray, y: np.ndarray, performers: np.ndarray,
                 model = clone(classifier).fit(X[train], y[train])
                 pred[test] = model.predict(X[test])
     return pred
+
+
+def held_out_job(X: np.ndarray, y: np.ndarray, performers: np.ndarray,
+                 classifier: Component, seed: int) -> np.ndarray:
+    """An executor job: `held_out_performer` with the estimator `classifier` builds."""
+    return held_out_performer(X, y, performers, classifier.build(seed=seed))
+
+
+def illumination_job(X: np.ndarray, y: np.ndarray, performers: np.ndarray,
+                     illuminations: np.ndarray, classifier: Component, seed: int
+                     ) -> np.ndarray:
+    """An executor job: `held_out_illumination` with the estimator `classifier` builds."""
+    return held_out_illumination(X, y, performers, illuminations,
+                                 classifier.build(seed=seed))
+
+
+def single_performer(data: IslData) -> str:
+    """Why `data` cannot hold a performer out ("" when it can)."""
+    if len(np.unique(data.performers)) < 2:
+        return "the videos have a single performer: nothing to hold out"
+    return ""
+
+
+def cell_key(cell: Cell) -> str:
+    flow, bins, classifier = cell
+    return f"held-out-performer/{flow}/{bins}bins/{classifier}"
+
+
+def cell_training(config: IslActConfig, data: IslData, cell: Cell) -> Training:
+    flow, bins, classifier = cell
+    job = Job(held_out_job, (data.features(flow, bins), data.labels, data.performers,
+                             config.classifiers()[classifier], config.seed),
+              f"held-out performer: {flow}, {bins} bins, {classifier}")
+    return Training(cell_key(cell), job, CELL_WEIGHT)
+
+
+class CellProtocol(Protocol):
+    """A protocol scored on held-out-performer cells (`cells`): it trains them (shared by
+    key), and `--plan` lists a cell under the first selected protocol that scores it."""
+
+    def cells(self, config: IslActConfig, data: IslData) -> list[Cell]:
+        raise NotImplementedError
+
+    def missing(self, config: IslActConfig, data: IslData) -> str:
+        return single_performer(data)
+
+    def trains(self, config: IslActConfig, data: IslData) -> list[Training]:
+        return [cell_training(config, data, cell) for cell in self.cells(config, data)]
+
+    def accuracy(self, trained: Mapping[str, Any], data: IslData, cell: Cell) -> float:
+        return accuracy(data.labels, trained[cell_key(cell)])
+
+    def steps(self, config: IslActConfig, data: IslData) -> list[Step]:
+        """A row for the cells this protocol is the first to score (timed on one), and
+        one for those an earlier protocol trains (nothing to time)."""
+        earlier: dict[Cell, str] = {}
+        for protocol in registry.selected(SCENARIO_NAME, config):
+            if protocol.name == self.name:
+                break
+            if isinstance(protocol, CellProtocol):
+                for cell in protocol.cells(config, data):
+                    earlier.setdefault(cell, protocol.name)
+        cells = self.cells(config, data)
+        mine = [cell for cell in cells if cell not in earlier]
+        out = []
+        if mine:
+            job = cell_training(config, data, mine[0]).job
+            folds = len(np.unique(data.performers))
+            out.append(Step(f"leave-one-performer-out ({folds} folds) of a flow × bins × "
+                            "classifier cell", 1, lambda: job.fn(*job.args), "cell",
+                            jobs=len(mine)))
+        if len(mine) < len(cells):
+            owners = ", ".join(dict.fromkeys(earlier[c] for c in cells if c in earlier))
+            out.append(Step(f"its cells trained for {owners}", len(cells) - len(mine),
+                            None, "cell"))
+        return out
+
+
+def publish(result: Result, events: Events, tables: Mapping[str, list[dict]],
+            figures: Mapping[str, Figure] | None = None) -> None:
+    """Tables and figures into `result`, and as events."""
+    for name, rows in tables.items():
+        result.tables[name] = rows
+        events.table(name, rows)
+    for name, figure in (figures or {}).items():
+        result.figures[name] = figure
+        events.figure(name, figure)
 
 
 def accuracy(y: np.ndarray, pred: np.ndarray) -> float:

@@ -4,9 +4,11 @@
 Both are built by `fit_model` from an `IslActConfig` (its features and its `classifier`
 component), and the model folder records that config, so a model says what trained it
 and the interactive path has no trainer with settings of its own. The default model is
-the `quick` preset's: the same videos, features and classifier as
-`hri run isl-act --preset quick`, so it equals that run's `model/` folder, and such a run
-keeps its model as the default one when none is kept yet.
+the `standard` preset's (20 gestures; `quick` is a smoke run on the paper's 8): the same
+videos, features and classifier as `hri run isl-act --preset standard`, so it equals
+that run's `model/` folder (the `robot` protocol saves it), and such a run keeps its
+model as the default one when none is kept yet. Which protocols a run does changes no
+model, so `protocols` is left out of the comparison and of the folder's name.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from scenarios.isl_act.config import PRESETS, IslActConfig
 from scenarios.isl_act.data import histograms, set_motion, synthetic_set
 
 Progress = Callable[[int, int, str], None]
-DEFAULT_MODEL_PRESET = "quick"
+DEFAULT_MODEL_PRESET = "standard"
 
 
 def fit_model(config: IslActConfig, X: np.ndarray, y: np.ndarray,
@@ -49,13 +51,13 @@ def default_model_folder(config: IslActConfig | None = None) -> Path:
     """The cache folder of the model `config` (default: the preset's) trains: named by its
     video set and a hash of the whole config, so a changed preset trains a new model."""
     config = config or default_model_config()
-    text = json.dumps(config_to_dict(config), sort_keys=True)
+    text = json.dumps(_model_settings(config), sort_keys=True)
     digest = hashlib.sha256(text.encode()).hexdigest()[:12]
     return cache_dir() / "isl-model" / f"{config.video_spec().key()}-{digest}"
 
 
 def default_model(progress: Progress | None = None) -> IslModel:
-    """The model `hri classify` uses without `--model`: the `quick` preset's, trained
+    """The model `hri classify` uses without `--model`: the `standard` preset's, trained
     (rendering its videos if needed) on first use and cached."""
     config = default_model_config()
     folder = default_model_folder(config)
@@ -71,14 +73,21 @@ def default_model(progress: Progress | None = None) -> IslModel:
 
 def keep_default_model(config: IslActConfig, model: IslModel) -> bool:
     """Keep a run's `model` as the default model when the run's config is the default
-    model's (`hri run isl-act --preset quick`) and none is kept yet, so `hri classify`
-    uses it without computing every video's motion again; whether `config` is that one."""
-    if config_to_dict(config) != config_to_dict(default_model_config()):
+    model's (`hri run isl-act --preset standard`, whichever protocols besides `robot`) and
+    none is kept yet, so `hri classify` uses it without computing every video's motion
+    again; whether `config` is that one."""
+    if _model_settings(config) != _model_settings(default_model_config()):
         return False
     folder = default_model_folder(config)
     if not folder.is_dir():
         _store(model, folder)
     return True
+
+
+def _model_settings(config: IslActConfig) -> dict:
+    """`config` as plain values, less what does not change its model (`protocols`): a
+    config without protocols (an earlier version's) names the same folder."""
+    return {k: v for k, v in config_to_dict(config).items() if k != "protocols"}
 
 
 def _store(model: IslModel, folder: Path) -> None:

@@ -2,7 +2,10 @@
 play against a league and recorded people, and a uHand that plays rock-paper-scissors.
 
 `config` (fields, the `vision`/`emg`/`fusion`/`agent`/`responder` components, aliases,
-presets, what the specs build), `scenario` (the stages, `run`, `SCENARIO`), `responders`
+presets, what the specs build), `scenario` (`run`, `SCENARIO`), `run_data` (what a run
+reads, the run's generator), `protocols/` (one module per protocol: recognition,
+interference, occlusion, leap-eval, rl, fairplay, roshambo, robot) with `shared` (their
+base class and the trainings they share), `responders`
 and `rl` (the paper's learners, which answer a seen gesture: Table 3), `agents` (the
 registry of fair-play agents) with `agent_base`, `predictors`, `markov`, `iocaine`,
 `q_player`, `adversary` (the modelling adversary), `humans` (recorded people, `replay`),

@@ -12,13 +12,14 @@ it leaves every other draw of the run as it was.
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from recognizers.updating import UpdatingModule
 from scenarios.components import Component
-from scenarios.rps_match.config import UpdateSettings
+from scenarios.rps_match.config import RPSMatchConfig, UpdateSettings, fusion_model
 from scenarios.rps_match.recognition import Windows
 
 LABELS = {"emg-td-lda": "TD+LDA"}
@@ -30,17 +31,30 @@ def emg_windows(ensemble: Any, data: Windows) -> np.ndarray:
     return ensemble.split(data.X)[1].reshape(len(data.y), -1, ensemble.window)
 
 
-def baseline_row(baseline: Component, seed: int, ensemble: Any, train: Windows,
-                 test: Windows) -> tuple[dict, Any]:
-    """The baseline in Table 1's layout, trained and tested on the windows' sEMG; and the
-    fitted baseline."""
+@dataclass
+class TrainedBaseline:
+    """The fitted baseline (the `emg_baseline` training) and its fitting seconds."""
+
+    model: Any
+    fit_s: float
+
+
+def baseline_job(config: RPSMatchConfig, train: Windows) -> TrainedBaseline:
+    """The config's `emg_baseline` fitted on the training windows' sEMG (an executor job)."""
     start = time.perf_counter()
-    model = baseline.build(seed=seed).fit(emg_windows(ensemble, train), train.y)
-    fitted = time.perf_counter()
-    accuracy = float(np.mean(model.predict(emg_windows(ensemble, test)) == test.y))
+    model = config.emg_baseline.build(seed=config.seed).fit(
+        emg_windows(fusion_model(config), train), train.y)
+    return TrainedBaseline(model, time.perf_counter() - start)
+
+
+def baseline_row(baseline: Component, trained: TrainedBaseline, ensemble: Any,
+                 test: Windows) -> dict:
+    """The fitted baseline in Table 1's layout, tested on the test windows' sEMG."""
+    start = time.perf_counter()
+    accuracy = float(np.mean(trained.model.predict(emg_windows(ensemble, test)) == test.y))
     return {"method": LABELS.get(baseline.name, baseline.name),
-            "accuracy": round(accuracy, 4), "training_s": round(fitted - start, 4),
-            "testing_s": round(time.perf_counter() - fitted, 4)}, model
+            "accuracy": round(accuracy, 4), "training_s": round(trained.fit_s, 4),
+            "testing_s": round(time.perf_counter() - start, 4)}
 
 
 def baseline_update(key: str, model: Any, ensemble: Any, train: Windows, clean: Windows,

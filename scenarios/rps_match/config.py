@@ -20,6 +20,15 @@ filter runs when windows are cut from the Leap stream, before any recognizer see
 and serves the training data, every disturbance, the occlusion test and the sensor round
 alike — a `vision` recognizer only ever receives the filtered window means, so a
 different one (say `--set vision=nearest-mean`) must keep the same filter.
+
+**Protocols.** `protocols` names what a run does (`scenarios/rps_match/protocols/`), kept
+in run order whatever order it is given in, so a set of protocols draws the same numbers
+however it is listed. Three fields of earlier versions still turn one on or off (the
+protocol's `off`, logged): `emg_dataset = "roshambo"` turns on `roshambo`, a `leap_eval`
+folder `leap-eval`, and `robot_rounds = 0` without a `leap_source` turns `robot` off.
+The older `stages` (recognition, rl, fairplay, robot) keep meaning what they meant: any
+list but all four replaces `protocols` with what those stages ran (the stage
+`recognition` was Table 1, interference, occlusion and leap-eval).
 """
 
 from __future__ import annotations
@@ -33,7 +42,7 @@ from common.errors import UserError
 from common.ranges import AT_LEAST_ONE, NON_NEGATIVE, POSITIVE, Range
 from recognizers.rps_windows import KalmanSettings
 from scenarios.components import Component
-from scenarios.fields import component, component_list, setting
+from scenarios.fields import component, component_list, protocol_list, setting
 from scenarios.rps_match.agents import REGISTRY as AGENTS
 from scenarios.rps_match.rl import RULES, TabularResponder, parse_ratio
 
@@ -50,8 +59,15 @@ ALIASES = {
 
 TABLE3 = (("QL", "q-learning"), ("Sarsa", "sarsa"))
 """Table 3's row label → the registered responder it trains (the paper compares both)."""
+PROTOCOLS = ("recognition", "interference", "occlusion", "leap-eval", "rl", "fairplay",
+             "roshambo", "robot")
+"""The built-in protocols in run order (the order they draw from the run's generator)."""
 STAGES = ("recognition", "rl", "fairplay", "robot")
 Stage = Literal["recognition", "rl", "fairplay", "robot"]
+STAGE_PROTOCOLS = {"recognition": ("recognition", "interference", "occlusion", "leap-eval"),
+                   "rl": ("rl",), "fairplay": ("fairplay",), "robot": ("robot",)}
+"""What each of the older `stages` ran (leap-eval with a `leap_eval` folder; roshambo
+ran with `emg_dataset = "roshambo"`, whatever the stages)."""
 
 
 @dataclass(frozen=True)
@@ -59,8 +75,8 @@ class RPSMatchConfig:
     """Every field has a default that runs; presets change a few."""
 
     emg_dataset: Literal["synthetic", "roshambo"] = setting(
-        "synthetic", "roshambo adds the real-sEMG tables (needs data_dir or HRI_DATA_DIR)",
-        "data")
+        "synthetic", "roshambo turns on the protocol roshambo: real Myo sEMG (needs data_dir "
+        "or HRI_DATA_DIR)", "data")
     data_dir: str | None = setting(None, "folder holding roshambo/ (blank: HRI_DATA_DIR)",
                                    "data")
     recordings: str | None = setting(
@@ -83,7 +99,8 @@ class RPSMatchConfig:
                                     POSITIVE)
     leap_eval: str = setting(
         "", "a folder of labelled Leap recordings (rock/, paper/, scissors/ of *.jsonl) "
-        "the run's vision recognizer is scored on (needs recognition; blank: none)", "data")
+        "the run's vision recognizer is scored on (the protocol leap-eval; blank: none)",
+        "data")
     humans: str = setting(
         "", "recorded people every fair-play agent replays: an rps-human CSV (gzip or "
         "plain), 'shared' for rps-human/ in data_dir (skipped where it does not exist), "
@@ -114,9 +131,15 @@ class RPSMatchConfig:
         (), "agents compared against the league, the modelling adversary and the recorded "
         "people (blank: the agent alone)", kind="agent")
 
+    protocols: tuple[str, ...] = protocol_list(
+        PROTOCOLS, "what runs, kept in run order: recognition (Table 1), interference "
+        "(Table 2), occlusion, leap-eval (with leap_eval), rl (Table 3, Figs. 8–9), "
+        "fairplay (league, recorded people), roshambo (with emg_dataset = roshambo), robot "
+        "(uHand rounds, the sensor round)", "rps-match")
     stages: tuple[Stage, ...] = setting(
-        STAGES, "what runs: recognition (Tables 1–2), rl (Table 3), fairplay (league, "
-        "recorded people), robot (uHand rounds; needs recognition)", "protocol")
+        STAGES, "the older name of protocols: recognition (= recognition, interference, "
+        "occlusion, leap-eval), rl, fairplay, robot; any other list than all four replaces "
+        "protocols", "protocol")
     seed: int = setting(0, "seeds every random draw", "protocol", NON_NEGATIVE)
     eta: int = setting(20, "η of Algorithm 1: inconsistent windows before retraining",
                        "protocol", AT_LEAST_ONE)
@@ -168,17 +191,39 @@ class RPSMatchConfig:
                                                                    None)):
             raise UserError(f"field 'emg': {self.emg.name!r} has no partial_fit, which "
                             "update_mode 'finetune' needs (or set update_mode=scratch)")
-        if "recognition" not in self.stages and ("robot" in self.stages or self.leap_source):
-            raise UserError("field 'stages': the robot rounds and the sensor round need "
-                            "'recognition' (the ensemble that reads the gesture)")
-        if self.leap_eval and "recognition" not in self.stages:
-            raise UserError("field 'leap_eval': scoring Leap recordings needs the stage "
-                            "'recognition' (it trains the vision recognizer scored)")
+        self._resolve_protocols()
+        if self.leap_eval and "leap-eval" not in self.protocols:
+            raise UserError("field 'leap_eval': scoring Leap recordings is the protocol "
+                            "'leap-eval', which protocols leaves out (add it, or leave "
+                            "leap_eval blank)")
+        if self.leap_source and "robot" not in self.protocols:
+            raise UserError("field 'leap_source': the sensor round is part of the protocol "
+                            "'robot', which protocols leaves out")
         for name in ("agent", "responder"):
             try:  # a component checks its own choices (a selection rule, histories);
                 getattr(self, name).build(seed=self.seed)  # its message names the param
             except UserError as exc:
                 raise UserError(f"{name}.{exc}") from None
+
+    def _resolve_protocols(self) -> None:
+        """`protocols` in run order, once each; an older config's `stages` (any list but
+        all four) replaces them with what those stages ran — with a sensor round but no
+        robot stage, the robot protocol with no rounds — and is then set back to all four,
+        so the config records (and rebuilds to) its protocols alone."""
+        chosen = self.protocols
+        if set(self.stages) != set(STAGES):
+            ran = {p for s in self.stages for p in STAGE_PROTOCOLS[s]} | {"roshambo"}
+            ran -= {"leap-eval"} if not self.leap_eval else set()
+            ran -= {"roshambo"} if self.emg_dataset != "roshambo" else set()
+            chosen = tuple(p for p in PROTOCOLS if p in ran)
+            if self.leap_source and "robot" not in self.stages:
+                chosen += ("robot",)
+                object.__setattr__(self, "robot_rounds", 0)
+            object.__setattr__(self, "stages", STAGES)
+        order = {name: k for k, name in enumerate(PROTOCOLS)}
+        unique = dict.fromkeys(chosen)  # a plugin's protocols after the built-in ones
+        object.__setattr__(self, "protocols", tuple(sorted(
+            unique, key=lambda name: order.get(name, len(order)))))
 
 
 def _check_ratio(field: str, ratio: str) -> None:
@@ -191,13 +236,23 @@ def _check_ratio(field: str, ratio: str) -> None:
                         "at least one above 0")
 
 
-QUICK = {"seconds": 30.0, "league_rounds": 2000, "robot_rounds": 4}
+QUICK = {"seconds": 10.0, "emg.epochs": 8, "finetune_epochs": 10, "rl_epochs": (1000, 5000),
+         "rl_gammas": (0.1, 0.5), "league_rounds": 500, "robot_rounds": 3}
+STANDARD = {"seconds": 30.0, "league_rounds": 2000, "robot_rounds": 4}
 PAPER = {"seconds": 60.0, "emg.epochs": 15, "league_rounds": 5000, "robot_rounds": 6}
-FAIRPLAY = {"stages": ("fairplay",), "humans": "shared",
+FAIRPLAY = {"protocols": ("fairplay",), "humans": "shared",
             "fairplay_agents": tuple(AGENTS.names())}
-ROSHAMBO = {"emg_dataset": "roshambo", "stages": ()}
-PRESETS = {"quick": QUICK, "paper": PAPER, "fairplay": FAIRPLAY, "roshambo": ROSHAMBO}
-PRESET_HELP = {"quick": "30 s per gesture, 4 robot rounds: well under a minute",
+ROSHAMBO = {"emg_dataset": "roshambo", "protocols": ("roshambo",)}
+PRESETS = {"quick": QUICK, "standard": STANDARD, "paper": PAPER, "fairplay": FAIRPLAY,
+           "roshambo": ROSHAMBO}
+PRESET_SECONDS = {"quick": 8.8, "standard": 23.1, "paper": 51.3, "fairplay": 13.1,
+                  "roshambo": 24.9}
+"""Each preset's `wall_time_s` measured on the reference machine: 2 cores shared with
+other sessions (load 3.5–4.5, so `auto` ran serially), from an empty cache, 25 Dec 2026
+(docs/rps-match.md, Presets)."""
+PRESET_HELP = {"quick": "a smoke run: every table, frames and the paper's pattern from 10 s "
+                        "per gesture, an 8-epoch DCNN and a 500-round league",
+               "standard": "30 s per gesture, 4 robot rounds: the figures the docs quote",
                "paper": "60 s per gesture, a 15-epoch DCNN, a 5000-round league: minutes",
                "fairplay": "fair play alone: every agent against the league, the modelling "
                            "adversary and the shared recorded people (--humans FILE)",

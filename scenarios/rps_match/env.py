@@ -6,7 +6,10 @@ rounds, each as (opponent gesture, agent gesture) with 0 = no round yet and 1..3
 paper, scissors; the action is the agent's gesture (0..2); the reward +1 win, 0 draw,
 −1 lose; an episode is `rounds` rounds (truncation). Registered on import, so
 `import scenarios.rps_match.env; gymnasium.make("hri/RPSMatch-v0", opponent="cycling")`
-works with any agent.
+works with any agent; without that import, name the module in the id and Gymnasium
+imports it: `gymnasium.make("scenarios.rps_match.env:hri/RPSMatch-v0")`. (Gymnasium 1.0
+dropped the `gymnasium.envs` entry-point group that older releases read at import, so an
+installed package can no longer register a bare id by itself.)
 
 `opponent` names a synthetic opponent (`performers.rps_opponents`) or a recorded person:
 `opponent="replay:PATH", game=K` replays game K of an rps-human CSV (`humans`). A

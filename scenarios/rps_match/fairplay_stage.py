@@ -1,4 +1,4 @@
-"""The fair-play stage of a run: tables, metrics and the running-win-rate figure.
+"""Fair play's tables, metrics and the running-win-rate figure (the protocol fairplay).
 
 * `league` — the config's `agent` against each synthetic opponent and the modelling
   adversary (metrics `league.<opponent>.win`, `league.adversary.lose`);
@@ -11,20 +11,19 @@
   with the best net among those the adversary cannot exploit (loses ≤ `EXPLOITABLE`;
   `best_agent`). Metrics are numbers, so the name is in the key.
 
-The agents run as jobs (`fairplay.agent_job`) on the run's executor: serially by
-default, in parallel with `--executor local`; the numbers do not depend on which.
+The agents run as jobs (`fairplay.agent_job`, arguments `agent_args`) of the run's
+batch: serially or in parallel, the numbers do not depend on which.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from executors import Execution, map_jobs
 from scenarios.components import Component
 from scenarios.events import Events, Figure
 from scenarios.result import Result
 from scenarios.rps_match.config import RPSMatchConfig, compared_agents
-from scenarios.rps_match.fairplay import ADVERSARY, agent_job
+from scenarios.rps_match.fairplay import ADVERSARY
 from scenarios.rps_match.humans import HumanGame, read_games, shared_file
 
 EXPLOITABLE = 0.40
@@ -48,18 +47,20 @@ def recorded_people(config: RPSMatchConfig) -> tuple[list[HumanGame] | None, str
     return games, f"replaying {len(games)} recorded people from {path}"
 
 
-def fair_play(config: RPSMatchConfig, events: Events, result: Result, execution: Execution,
-              games: list[HumanGame] | None, progress: tuple[float, float]) -> None:
-    """Every compared agent (and the config's) as a job; then the tables and metrics.
-    `progress` is (ticks done, ticks in all) of the whole run."""
+def agent_args(config: RPSMatchConfig, games: list[HumanGame] | None
+               ) -> list[tuple[Component, int, list[HumanGame] | None, int]]:
+    """`fairplay.agent_job`'s arguments for every compared agent and, when it is not one
+    of them, the config's (its `league` alone)."""
     compared = compared_agents(config)
     agents = compared + ([] if config.agent in compared else [config.agent])  # `league`
-    args = [(a, config.league_rounds, games if a in compared else None, config.seed)
+    return [(a, config.league_rounds, games if a in compared else None, config.seed)
             for a in agents]
-    with execution.make() as executor:
-        outs = map_jobs(executor, agent_job, args, events, label="agent",
-                        progress_offset=progress[0], progress_total=progress[1])
-    by_agent = dict(zip(agents, outs, strict=True))
+
+
+def fair_play(config: RPSMatchConfig, games: list[HumanGame] | None,
+              by_agent: dict[Component, dict], events: Events, result: Result) -> None:
+    """The tables and metrics from every agent's job output (`by_agent`)."""
+    compared = compared_agents(config)
     _league(by_agent[config.agent]["league"], events, result)
     if config.fairplay_agents:
         _compared_league(compared, by_agent, events, result)

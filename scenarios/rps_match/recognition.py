@@ -29,7 +29,7 @@ from performers.rps import (
 )
 from recognizers.rps_windows import KalmanSettings, fused_windows, roll_channels, split_fused
 from recognizers.updating import UpdatingModule
-from scenarios.rps_match.config import RPSMatchConfig, UpdateSettings, kalman
+from scenarios.rps_match.config import RPSMatchConfig, UpdateSettings, fusion_model, kalman
 from sensors.leap import read_leap
 from sensors.myo import read_myo_csv
 
@@ -113,17 +113,38 @@ def _timed(fn: Callable[[], object]) -> tuple[object, float]:
     return out, time.perf_counter() - start
 
 
-def table1(ensemble: Any, train: Windows, test: Windows) -> tuple[list[dict], Any]:
-    """Accuracy and training / testing time of the ensemble and each member (paper Table 1:
-    Ensemble, k-NN for the vision member, DCNN for the EMG one); returns the fitted
-    ensemble, assembled from the two members trained here."""
+@dataclass
+class TrainedEnsemble:
+    """The fitted ensemble (the `ensemble` training every protocol shares) and how long
+    its members took to fit."""
+
+    model: Any
+    knn_s: float
+    dcnn_s: float
+
+
+def fit_ensemble(ensemble: Any, train: Windows) -> TrainedEnsemble:
+    """The members of the unfitted `ensemble` fitted apart, each timed (paper Table 1),
+    and assembled: the vision member on the fully tracked windows, the EMG one on all."""
     angles, emg = ensemble.split(train.X)
-    t_angles, t_emg = ensemble.split(test.X)
     seen = ~np.isnan(angles).any(axis=1)
     vision, emg_member = ensemble.make_members()
     knn, knn_fit = _timed(lambda: vision.fit(angles[seen], train.y[seen]))
     dcnn, dcnn_fit = _timed(lambda: emg_member.fit(emg, train.y))
-    fitted = ensemble.assemble(knn, dcnn)
+    return TrainedEnsemble(ensemble.assemble(knn, dcnn), knn_fit, dcnn_fit)
+
+
+def ensemble_job(config: RPSMatchConfig, train: Windows) -> TrainedEnsemble:
+    """The config's ensemble fitted on the training subjects (an executor job)."""
+    return fit_ensemble(fusion_model(config), train)
+
+
+def table1(trained: TrainedEnsemble, test: Windows) -> list[dict]:
+    """Accuracy and training / testing time of the ensemble and each member (paper Table 1:
+    Ensemble, k-NN for the vision member, DCNN for the EMG one)."""
+    fitted, knn_fit, dcnn_fit = trained.model, trained.knn_s, trained.dcnn_s
+    t_angles, t_emg = fitted.split(test.X)
+    knn, dcnn = fitted.vision_, fitted.emg_
     knn_acc, knn_test = _timed(lambda: float(np.mean(knn.predict(t_angles) == test.y)))
     dcnn_acc, dcnn_test = _timed(lambda: float(np.mean(dcnn.predict(t_emg) == test.y)))
     ens_acc, ens_test = _timed(lambda: float(np.mean(fitted.predict(test.X) == test.y)))
@@ -138,7 +159,7 @@ def table1(ensemble: Any, train: Windows, test: Windows) -> tuple[list[dict], An
          "paper_testing_s": 0.47},
     ]
     return [{k: round(v, 4) if isinstance(v, float) else v for k, v in r.items()}
-            for r in rows], fitted
+            for r in rows]
 
 
 def scale_channels(X: np.ndarray, gains: np.ndarray, size: int = 100) -> np.ndarray:

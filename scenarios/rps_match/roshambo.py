@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import copy
 import inspect
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -49,6 +49,10 @@ WHOLE = -1
 
 Factory = Callable[[], Any]
 """Makes a new, unfitted classifier (the config's component, seeded)."""
+Fits = Mapping[tuple, Any]
+"""Models fitted beforehand (as a run's jobs), by `(*fit, model key)` — `fit` as
+`loso_fits` and `roshambo_interference.interference_fits` name it."""
+LOSO = "loso"
 
 
 @dataclass
@@ -94,6 +98,24 @@ def fitted(model: Any, data: EmgWindows, per_session: bool = False) -> Any:
     return model.fit(data.emg, data.y)
 
 
+def fit_job(component: Any, seed: int, train: EmgWindows, per_session: bool) -> Any:
+    """The component built with `seed`, fitted on `train` (a picklable executor job)."""
+    return fitted(component.build(seed=seed), train, per_session)
+
+
+def model_for(fits: Fits | None, fit: tuple, key: str, make: Factory, train: EmgWindows,
+              per_session: bool = False) -> Any:
+    """The model `key` fitted for `fit`: from `fits` when given, else fitted here."""
+    return fits[(*fit, key)] if fits is not None else fitted(make(), train, per_session)
+
+
+def loso_fits(data: EmgWindows) -> list[tuple[tuple, EmgWindows, bool]]:
+    """Every fit of leave-one-subject-out and calibration: `(fit, windows, per_session)`,
+    one per held-out person (the others' windows)."""
+    return [((LOSO, int(s)), data.take(data.subject != s), False)
+            for s in np.unique(data.subject)]
+
+
 def accuracy(model: Any, data: EmgWindows) -> float:
     return round(float(np.mean(model.predict(data.emg) == data.y)), 4)
 
@@ -120,7 +142,24 @@ def per_gesture(y: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarray:
     return np.sort(np.concatenate(picks))
 
 
-def _calibration_scores(model: Any, train: EmgWindows, first: EmgWindows,
+def person_split(data: EmgWindows, subject: int
+                 ) -> tuple[EmgWindows, EmgWindows, EmgWindows, EmgWindows]:
+    """A held-out person: the others' windows, theirs, their first session, the rest."""
+    person = data.subject == subject
+    train, test = data.take(~person), data.take(person)
+    in_first = test.session == test.session.min()
+    return train, test, test.take(in_first), test.take(~in_first)
+
+
+def calibration_draws(first: EmgWindows, rng: np.random.Generator) -> dict[int, np.ndarray]:
+    """The calibration windows of each curve point a first session allows, and all."""
+    shortest = min(np.sum(first.y == g) for g in np.unique(first.y))
+    draws = {k: per_gesture(first.y, k, rng) for k in CURVE_WINDOWS if k < shortest}
+    draws[WHOLE] = np.arange(len(first.y))
+    return draws
+
+
+def calibration_scores(model: Any, train: EmgWindows, first: EmgWindows,
                         later: EmgWindows, draws: dict[int, np.ndarray]) -> dict[int, float]:
     """Accuracy on `later` after calibrating with each draw of `first` (0: none)."""
     base = adapted(model, first.emg)
@@ -131,9 +170,10 @@ def _calibration_scores(model: Any, train: EmgWindows, first: EmgWindows,
 
 
 def person_protocols(data: EmgWindows, models: dict[str, Factory], rng: np.random.Generator,
-                     tick: Callable[[], None] = lambda: None
+                     tick: Callable[[], None] = lambda: None, fits: Fits | None = None
                      ) -> tuple[list[dict], list[dict], dict[str, dict[int, list[float]]]]:
-    """Leave-one-subject-out and calibration for every model, one fit per held-out person.
+    """Leave-one-subject-out and calibration for every model, one fit per held-out person
+    (from `fits`, as `loso_fits` names them, or fitted here).
 
     Returns the LOSO rows, the calibration rows (one per person with two sessions or
     more) and, per model, the
@@ -142,25 +182,20 @@ def person_protocols(data: EmgWindows, models: dict[str, Factory], rng: np.rando
     loso, calibration = [], []
     curve: dict[str, dict[int, list[float]]] = {key: {} for key in models}
     for subject in np.unique(data.subject):
-        person = data.subject == subject
-        train, test = data.take(~person), data.take(person)
-        in_first = test.session == test.session.min()
-        first, later = test.take(in_first), test.take(~in_first)
-        shortest = min(np.sum(first.y == g) for g in np.unique(first.y))
-        draws = {k: per_gesture(first.y, k, rng) for k in CURVE_WINDOWS if k < shortest}
-        draws[WHOLE] = np.arange(len(first.y))
+        train, test, first, later = person_split(data, subject)
+        draws = calibration_draws(first, rng)
         row = {"held_out_subject": int(subject), "train_windows": len(train.y),
                "test_windows": len(test.y)}
         cal = {"held_out_subject": int(subject), "calibration_windows": len(first.y),
                "per_gesture": round(len(first.y) / len(np.unique(first.y)), 1),
                "test_windows": len(later.y)}
         for key, make in models.items():
-            model = fitted(make(), train)
+            model = model_for(fits, (LOSO, int(subject)), key, make, train)
             row[key] = accuracy(adapted(model, test.emg), test)
             if callable(getattr(model, "adapt", None)):
                 row[f"{key}.not_adapted"] = accuracy(model, test)
             if len(later.y):  # a person with one session cannot be calibrated and tested
-                scores = _calibration_scores(model, train, first, later, draws)
+                scores = calibration_scores(model, train, first, later, draws)
                 cal[f"{key}.uncalibrated"], cal[f"{key}.calibrated"] = (scores[0],
                                                                         scores[WHOLE])
                 for k, value in scores.items():

@@ -29,7 +29,14 @@ import numpy as np
 
 from recognizers.updating import UpdatingModule
 from scenarios.rps_match.config import UpdateSettings
-from scenarios.rps_match.roshambo import EmgWindows, Factory, accuracy, adapted, fitted
+from scenarios.rps_match.roshambo import (
+    EmgWindows,
+    Factory,
+    Fits,
+    accuracy,
+    adapted,
+    model_for,
+)
 
 ROTATION = "armband rotated by one electrode"
 GAINS = "electrode gains changed"
@@ -61,7 +68,7 @@ def _updated(model: Any, train: EmgWindows, stream: EmgWindows, settings: Update
     return module
 
 
-def _scores(model: Any, train: EmgWindows, clean: EmgWindows, stream: EmgWindows,
+def update_scores(model: Any, train: EmgWindows, clean: EmgWindows, stream: EmgWindows,
             later: EmgWindows, settings: UpdateSettings, rng: np.random.Generator
             ) -> dict[str, float]:
     """clean / interfered / (adapted) / updated accuracy of one fitted model: `clean` and
@@ -94,11 +101,36 @@ def _row(name: str, scores: dict[str, list[dict[str, float]]]) -> dict:
     return row
 
 
+def _new_people(data: EmgWindows, train: EmgWindows) -> list[tuple[int, EmgWindows]]:
+    """The people a new-person row measures, with the windows its model is fitted on
+    (the others' sessions before the last): not those with nothing of theirs to
+    measure, nor those the others miss a gesture of."""
+    out = []
+    for subject in np.unique(data.subject):
+        known = train.take(train.subject != subject)
+        _, measured = _halves(data.take(data.subject == subject))
+        if len(measured.y) and len(np.unique(known.y)) == len(np.unique(data.y)):
+            out.append((int(subject), known))
+    return out
+
+
+def interference_fits(data: EmgWindows) -> list[tuple[tuple, EmgWindows, bool]]:
+    """Every fit `interference_rows` makes, as `roshambo.loso_fits` names its own: one on
+    every session before the last, one per new person (none with one session)."""
+    last = data.session == data.session.max()
+    if len(np.unique(data.session)) < 2:
+        return []
+    train = data.take(~last)
+    return [((ROTATION,), train, True)] + [((NEW_PERSON, s), known, True)
+                                           for s, known in _new_people(data, train)]
+
+
 def interference_rows(data: EmgWindows, models: dict[str, Factory], settings: UpdateSettings,
-                      rng: np.random.Generator, tick: Callable[[], None] = lambda: None
-                      ) -> list[dict]:
+                      rng: np.random.Generator, tick: Callable[[], None] = lambda: None,
+                      fits: Fits | None = None) -> list[dict]:
     """The rotation, gains and new-person rows (see the module docstring); needs two
-    sessions (the last is the one disturbed)."""
+    sessions (the last is the one disturbed). The models come from `fits` (as
+    `interference_fits` names them) or are fitted here."""
     last = data.session == data.session.max()
     train, test = data.take(~last), data.take(last)
     stream, later = test.take(test.position < 0.5), test.take(test.position >= 0.5)
@@ -106,20 +138,17 @@ def interference_rows(data: EmgWindows, models: dict[str, Factory], settings: Up
     rows: dict[str, dict[str, list]] = {name: {key: [] for key in models}
                                         for name in (ROTATION, GAINS, NEW_PERSON)}
     for key, make in models.items():
-        model = fitted(make(), train, per_session=True)
+        model = model_for(fits, (ROTATION,), key, make, train, per_session=True)
         for name, disturb in ((ROTATION, rotate), (GAINS, lambda d: scale(d, gains))):
-            rows[name][key].append(_scores(model, train, later, disturb(stream),
+            rows[name][key].append(update_scores(model, train, later, disturb(stream),
                                            disturb(later), settings, rng))
     tick()
-    for subject in np.unique(data.subject):
-        known = train.take(train.subject != subject)
+    for subject, known in _new_people(data, train):
         met, measured = _halves(data.take(data.subject == subject))
-        if not len(measured.y) or len(np.unique(known.y)) < len(np.unique(data.y)):
-            tick()  # nothing of theirs to measure, or the others miss a gesture
-            continue
         for key, make in models.items():
-            model = fitted(make(), known, per_session=True)
-            rows[NEW_PERSON][key].append(_scores(
+            model = model_for(fits, (NEW_PERSON, subject), key, make, known,
+                              per_session=True)
+            rows[NEW_PERSON][key].append(update_scores(
                 model, known, later.take(later.subject != subject), met, measured,
                 settings, rng))
         tick()

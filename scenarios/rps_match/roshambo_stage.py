@@ -1,4 +1,4 @@
-"""rps-match's Roshambo stage: the `emg` and `emg_baseline` components on real Myo data.
+"""The Roshambo tables (the protocol roshambo): `emg` and `emg_baseline` on real Myo data.
 
 Tables `roshambo_loso` (per held-out person), `roshambo_calibration` (per person),
 `roshambo_calibration_curve` (+ figure `roshambo_calibration`) and
@@ -11,8 +11,6 @@ Metric names say which model, not which field: `roshambo.<model>.…` with the k
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
 from common.errors import UserError
@@ -20,7 +18,7 @@ from scenarios.components import Component
 from scenarios.events import Events, Figure
 from scenarios.result import Result
 from scenarios.rps_match.config import RPSMatchConfig, model_keys, update_settings
-from scenarios.rps_match.roshambo import EmgWindows, curve_rows, person_protocols
+from scenarios.rps_match.roshambo import EmgWindows, Fits, curve_rows, person_protocols
 from scenarios.rps_match.roshambo_interference import ROTATION, interference_rows
 
 
@@ -37,13 +35,6 @@ def check_emg_classifier(component: Component, field: str, seed: int) -> None:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise UserError(f"field {field!r}: {component.name!r} is not an sEMG classifier "
                         f"(fitting 8-channel windows failed: {first})") from None
-
-
-def roshambo_steps(data: EmgWindows) -> int:
-    """Progress ticks of the stage: a person's fit for LOSO + calibration; with two
-    sessions, the shared interference fit and a person's new-person fit."""
-    people = len(np.unique(data.subject))
-    return people + (people + 1 if len(np.unique(data.session)) > 1 else 0)
 
 
 def _publish(name: str, rows: list[dict], events: Events, result: Result) -> None:
@@ -72,15 +63,17 @@ def _calibration(keys: dict[str, Component], calibration: list[dict],
 
 
 def roshambo_stage(config: RPSMatchConfig, data: EmgWindows, events: Events,
-                   rng: np.random.Generator, result: Result,
-                   tick: Callable[[], None]) -> None:
-    """Every protocol for both models; tables and metrics as soon as each exists."""
+                   rng: np.random.Generator, result: Result, fits: Fits | None = None
+                   ) -> None:
+    """Every protocol for both models (fitted beforehand in `fits`, or here); tables and
+    metrics as soon as each exists."""
+    tick = events.check_cancelled
     keys = model_keys(config)
     models = {key: (lambda c=c: c.build(seed=config.seed)) for key, c in keys.items()}
     events.log(f"roshambo: {len(data.y)} pure gesture windows from "
                f"{len(np.unique(data.subject))} subjects; models "
                + ", ".join(f"{k} = {c.name}" for k, c in keys.items()))
-    loso, calibration, curve = person_protocols(data, models, rng, tick)
+    loso, calibration, curve = person_protocols(data, models, rng, tick, fits)
     _publish("roshambo_loso", loso, events, result)
     for key in keys:
         result.metrics[f"roshambo.{key}.loso_accuracy"] = float(np.mean([r[key]
@@ -97,7 +90,7 @@ def roshambo_stage(config: RPSMatchConfig, data: EmgWindows, events: Events,
         events.log("roshambo: one session only, so no interference protocol")
         return
     settings = update_settings(config)
-    rows = interference_rows(data, models, settings, rng, tick)
+    rows = interference_rows(data, models, settings, rng, tick, fits)
     _publish("roshambo_interference", rows, events, result)
     rotation = next(r for r in rows if r["interference"] == ROTATION)
     for key in keys:

@@ -1,6 +1,7 @@
 """A Play session (the TUI's Play screen): one person against the robot, round by round.
 
-Built from an `RPSMatchConfig` — the scenario's `quick` preset unless told otherwise —
+Built from an `RPSMatchConfig` — the scenario's `standard` preset (the former `quick`)
+unless told otherwise —
 so the specs that run the scenario drive the game, with no trainer of its own:
 
 * the robot's player is the robot rounds' (`player.RobotPlayer`): in fair play
@@ -11,7 +12,7 @@ so the specs that run the scenario drive the game, with no trainer of its own:
   `rl_epochs`), answers the gesture it has seen. Either keeps learning from the person;
 * a round read from a Leap and a Myo goes through the config's `fusion` of `vision` and
   `emg`, trained on the config's training subjects as Table 1 trains it, once per
-  session (about ten seconds for the quick preset) and kept while those specs stay.
+  session (about ten seconds for the standard preset) and kept while those specs stay.
 
 Each game's `Result` (scenario `rps-play`) carries the config that ran, so its run
 directory's config.toml and results.json say exactly which agent and models played.
@@ -34,7 +35,7 @@ from scenarios.rps_match.player import RobotPlayer
 from scenarios.rps_match.rl import GESTURES, OUTCOMES, outcome
 from scenarios.rps_match.scenario import SCENARIO
 
-DEFAULT_PRESET = "quick"
+DEFAULT_PRESET = "standard"
 RECOGNITION_FIELDS = ("seed", "recordings", "train_subjects", "test_subjects", "seconds",
                       "kalman_q", "kalman_r", "vision", "emg", "fusion")
 """The fields the sensor round's recogniser depends on (the agent's do not retrain it)."""

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 from common.ranges import AT_LEAST_ONE, FRACTION, NON_NEGATIVE, Range
 from scenarios.components import Component
-from scenarios.fields import component, component_list, setting
+from scenarios.fields import component, component_list, protocol_list, setting
 
 EMBEDDER_PARAMS = ("width", "embedding_dim", "margin", "learning_rate", "batch_size",
                    "max_epochs", "lr_patience", "stop_patience", "negative_pool",
@@ -21,6 +21,11 @@ ALIASES = {name: f"embedder.{name}" for name in EMBEDDER_PARAMS} | {
     # recorded as results.json's "execution"; old configs that carry them still load
     "executor": "", "address": "", "workers": ""}
 
+
+#: every protocol, in the order a run reports them (`protocols/`): the default list runs
+#: each one the data and the budget fields allow (`folds.TeachProtocol`)
+PROTOCOLS = ("loco", "strict", "performer", "strict-unseen", "cross-session", "episodes",
+             "bound")
 
 #: share of the queries of a taught sign, shown by somebody other than its teacher, that
 #: the open-set threshold lets through (on signs the embedder never trained on): the
@@ -54,7 +59,7 @@ class TeachASignConfig:
                                  "data", NON_NEGATIVE)
     bad_rate: float = setting(0.12, "fraction of botched demonstrations", "data", FRACTION)
     vocabulary: int = setting(300, "pseudo-signs the strict-unseen embedder trains on "
-                              "(synthetic; 0: that protocol off)", "data", NON_NEGATIVE)
+                              "(synthetic; 0: strict-unseen and bound off)", "data", NON_NEGATIVE)
     vocabulary_repeats: int = setting(1, "demonstrations of each pseudo-sign per performer",
                                       "data", AT_LEAST_ONE)
     vocabulary_positives: str = setting(
@@ -72,6 +77,10 @@ class TeachASignConfig:
         "(one equal to the embedder is scored once, as the embedder)",
         needs=("pairwise",))
 
+    protocols: tuple[str, ...] = protocol_list(
+        PROTOCOLS, "the evaluation protocols run (the default list: each one the data and "
+        "the fields below allow; named: those, a synthetic-only one refused on Auslan)",
+        "teach-a-sign")
     seed: int = setting(0, "seeds every random draw", "protocol", NON_NEGATIVE)
     folds: int = setting(16, "leave-one-class-out folds run (synthetic)", "protocol",
                          AT_LEAST_ONE)
@@ -80,10 +89,10 @@ class TeachASignConfig:
                                 "protocol", Range(2))
     strict_k: int = setting(4, "classes held out together in the strict protocol",
                             "protocol", AT_LEAST_ONE)
-    strict_folds: int = setting(4, "strict k-held-out folds (0: off)", "protocol",
+    strict_folds: int = setting(4, "strict k-held-out folds (0: strict off)", "protocol",
                                 NON_NEGATIVE)
-    performer_folds: int = setting(12, "leave-one-performer-out folds (0: off)", "protocol",
-                                   NON_NEGATIVE)
+    performer_folds: int = setting(12, "leave-one-performer-out folds (0: performer off)",
+                                   "protocol", NON_NEGATIVE)
     augment: int = setting(0, "drifted copies of each training demonstration (tracker "
                            "offset, rotation, scale, bend gain)", "protocol", NON_NEGATIVE)
     rounds: int = setting(1000, "n-way rounds drawn per fold, group and n", "protocol",
@@ -110,7 +119,8 @@ class TeachASignConfig:
     episode_bound: bool = setting(False, "also score the episodes with, for each person, "
                                   "the embedder trained on the pseudo-signs and every "
                                   "paper-sign take by the others: what knowing the signs "
-                                  "gives (synthetic; one strict-unseen training each)",
+                                  "gives (synthetic; one strict-unseen training each): "
+                                  "the bound protocol with the default list",
                                   "robot")
     robot: str = setting("rasa", "the robot that imitates", "robot", registry="robot")
     engine: str = setting("mujoco", "physics backend", "robot", registry="engine")
@@ -121,12 +131,23 @@ class TeachASignConfig:
 
 # Auslan in 4 class-disjoint folds (71 training classes each, not 76): two full rounds on a
 # pool of two, where 5 leave one core idle for the last fold's whole training
-# (`--dataset auslan`: 88 s `wall_time_s` against 128 s, the same session, 2026-12-23)
-QUICK = {"performers": 6, "vocabulary": 200, "folds": 4, "strict_folds": 1, "performer_folds": 1,
-         "auslan_folds": 4, "rounds": 300, "eval_repeats": 2, "dtw_step": 3, "episodes": 3,
-         "episode_lessons": 60,
-         "embedder.width": 8, "embedder.learning_rate": 0.05, "embedder.anchor_repeats": 3,
-         "embedder.max_epochs": 40, "embedder.negative_pool": 8, "embedder.derivatives": True}
+# (`--dataset auslan`: 88 s `wall_time_s` against 128 s, the same session, 2026-12-23).
+# `standard` is the budget the docs' figures and the targets are measured on (the quick
+# preset until issue 33): each protocol the data allows, the strict-unseen network on 200
+# pseudo-signs (`hri teach`'s default embedder, kept in the cache), 60 episode lessons
+STANDARD = {"performers": 6, "vocabulary": 200, "folds": 4, "strict_folds": 1,
+            "performer_folds": 1, "auslan_folds": 4, "rounds": 300, "eval_repeats": 2,
+            "dtw_step": 3, "episodes": 3, "episode_lessons": 60,
+            "embedder.width": 8, "embedder.learning_rate": 0.05,
+            "embedder.anchor_repeats": 3, "embedder.max_epochs": 40,
+            "embedder.negative_pool": 8, "embedder.derivatives": True}
+# a smoke run under a minute: Tables 1 and 2 on 3 folds of 4 people (the CNN ahead of
+# both baselines at every n; 2 takes a person instead of 3 leave it under a point ahead of
+# raw 1-NN at 16-way), and the episodes with the first fold's network (the robot
+# performs, on both engines); the embedder spec is standard's, so `hri teach --preset
+# quick` gets the default embedder
+QUICK = {**STANDARD, "protocols": ("loco", "episodes"), "performers": 4, "folds": 3,
+         "rounds": 200, "eval_repeats": 1, "dtw_step": 4, "episode_lessons": 8}
 # the paper's budget, spelled out: hours on 2 CPU cores (negative_pool 8: each triplet's
 # negative is the hardest of 8 drawn, as this scenario has always trained)
 PAPER = {"performers": 12, "repeats": 3, "folds": 16, "rounds": 1000, "eval_repeats": 4,
@@ -141,11 +162,24 @@ SYNTHETIC_ONLY = ("performers", "vocabulary", "folds", "strict_folds", "performe
 # drifted copy of each training demonstration and both gloves (many Auslan signs are
 # two-handed: the left glove's rows add 1-3 points at 16-way on every fold); without the
 # rates of change, which double an epoch's cost and add 0.4 points on Auslan
-AUSLAN = {**{k: v for k, v in QUICK.items() if k not in SYNTHETIC_ONLY}, "dataset": "auslan",
+AUSLAN = {**{k: v for k, v in STANDARD.items() if k not in SYNTHETIC_ONLY},
+          "dataset": "auslan", "protocols": ("loco", "cross-session", "episodes"),
           "embedder.width": 16, "augment": 1, "embedder.derivatives": False, "hand": "both"}
-PRESETS = {"quick": QUICK, "paper": PAPER, "auslan": AUSLAN}
-PRESET_HELP = {"quick": "6 performers, 4 folds, a width-8 CNN on state images and their "
-                         "rates of change for 40 epochs: minutes",
-               "paper": "the paper's budget (16 folds, 200 epochs, SGD 0.001): hours",
-               "auslan": "the Auslan recordings, both gloves, a width-16 CNN, one drifted "
-                         "copy per training demonstration: holds across days (minutes)"}
+PRESETS = {"quick": QUICK, "standard": STANDARD, "paper": PAPER, "auslan": AUSLAN}
+PRESET_HELP = {
+    "quick": "a smoke run: loco (Tables 1-2, 3 folds of 4 people) and the episodes on "
+             "the first fold's network, the robot performing (under a minute)",
+    "standard": "each protocol the data allows: loco on 4 folds, strict, performer, "
+                "strict-unseen on 200 pseudo-signs (hri teach's default embedder), 60 "
+                "episode lessons (bound with episode_bound = true; Auslan: loco, "
+                "cross-session, episodes); the budget the docs' figures are measured on "
+                "(minutes)",
+    "paper": "the paper's budget (12 people, 16 folds, 200 epochs, SGD 0.001), each "
+             "protocol the data allows: about an hour",
+    "auslan": "the Auslan recordings: loco's class-disjoint folds, cross-session and the "
+              "episodes, both gloves, a width-16 CNN, one drifted copy per training "
+              "demonstration (minutes)"}
+#: `wall_time_s` of each preset on the reference machine (2 cores shared with other work,
+#: load 1-5, seed 0, `auto` executor, an empty cache, 2026-12-25; docs/teach-a-sign.md,
+#: "Protocols and presets"; `python benchmarks/teach_a_sign.py --presets` measures them)
+PRESET_SECONDS = {"quick": 31.0, "standard": 192.0, "auslan": 240.0}

@@ -1,7 +1,8 @@
 """The embedder a sign library keeps: which one, trained how, stored and loaded back.
 
 Interactive teaching (`hri teach`, the TUI's Teach screen) builds its embedder from the
-scenario's own component spec — the `quick` preset's `embedder` unless told otherwise —
+scenario's own component spec — the `standard` preset's `embedder` unless told otherwise
+(the quick preset's is the same) —
 so there is no second trainer with constants of its own. It trains on the broad
 pseudo-sign vocabulary (as the strict-unseen protocol does), so the signs a user teaches
 are as new to it as the paper signs are in that protocol, and it is cached under the user
@@ -41,7 +42,10 @@ from scenarios.teach_a_sign.unseen import (
     vocabulary_split,
 )
 
-DEFAULT_PRESET = "quick"
+#: the preset whose embedder (and vocabulary size) `hri teach` trains, and whose runs keep
+#: their strict-unseen network as that embedder (`keep_run_embedder`); the quick preset
+#: has the same embedder spec
+DEFAULT_PRESET = "standard"
 #: part of the cache key: bump when what the default embedder trains on changes
 #: (2: the vocabulary signed by `unseen.SIGNERS` people; the open-set threshold by
 #: `unseen.open_set_threshold`'s recall rule; 3: the S-norm cohort and its threshold;
@@ -78,9 +82,9 @@ def default_vocabulary(seed: int = 0, performers: int = 6, vocabulary: int | Non
 def train_embedder(spec: Component | None = None, seed: int = 0, performers: int = 6,
                    vocabulary: int | None = None, signers: int = SIGNERS, threads: int = 1,
                    positives: str = DRAW["vocabulary_positives"]) -> tuple[Any, OpenSet]:
-    """An embedder trained on the broad pseudo-sign vocabulary (the quick preset's
+    """An embedder trained on the broad pseudo-sign vocabulary (the standard preset's
     `vocabulary` unless told; none of the 16 paper signs; signed by `signers` people, the
-    quick preset's `performers` first; far positives unless `positives` says "random",
+    standard preset's `performers` first; far positives unless `positives` says "random",
     `unseen.vocabulary_embedder`) and its open set: a cohort of its training
     demonstrations (`unseen.training_cohort`) and the threshold on S-norm scores against
     it, calibrated on pseudo-signs it did not train on (deterministic for the seed). The
@@ -127,8 +131,8 @@ def cached_embedder(spec: Component | None = None, seed: int = 0, performers: in
 def keep_run_embedder(config: TeachASignConfig, model: Any, vocabulary: Vocabulary) -> bool:
     """Keep a run's strict-unseen network in the cache as `cached_embedder` would have
     trained it, when the run drew its vocabulary as `train_embedder` does (`DRAW`), so
-    `hri teach` after `hri run teach-a-sign --preset quick` does not train the same network
-    again (minutes); whether the run's network is that one."""
+    `hri teach` after `hri run teach-a-sign --preset standard` does not train the same
+    network again (minutes); whether the run's network is that one."""
     if any(getattr(config, field) != value for field, value in DRAW.items()) or not hasattr(
             model, "to_bytes"):
         return False
@@ -201,7 +205,7 @@ def library_embedder(library: SignLibrary, new: tuple[Any, OpenSet] | None = Non
                      spec: Component | None = None, reading: str = "") -> Any:
     """The embedder stored in `library`; a library without one stores `new` (a trained
     model and its open set, made from `spec`, reading files as `reading` says), else
-    trains `spec` (default: the quick preset's embedder, on the broad vocabulary, cached
+    trains `spec` (default: the standard preset's embedder, on the broad vocabulary, cached
     after the first time) first."""
     stored = library.model()
     if stored is not None:

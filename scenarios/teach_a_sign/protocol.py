@@ -175,10 +175,11 @@ def score_folds(demos: Demos, folds: list[Fold], models: list[Any],
                 baselines: dict[str, np.ndarray], embedder: str, nways: tuple[int, ...],
                 rounds: int, repeats: int, seed: int, protocol: str,
                 on_fold: Callable[[int, str], None],
-                on_epoch: Callable[[str, int, int, dict], None] | None = None
-                ) -> ProtocolResult:
+                on_epoch: Callable[[str, int, int, dict], None] | None = None,
+                extra_only: bool = False) -> ProtocolResult:
     """Score every fold's test and train groups for its trained embedder (labelled
-    `embedder`) and every baseline, on the same rounds."""
+    `embedder`) and every baseline, on the same rounds; and its `extra` groups, from a
+    generator of their own (only those with `extra_only`)."""
     result = ProtocolResult()
     for f, (fold, model) in enumerate(zip(folds, models, strict=True)):
         on_fold(f, fold.name)
@@ -197,6 +198,8 @@ def score_folds(demos: Demos, folds: list[Fold], models: list[Any],
         # the extra groups draw from their own generator: the others' rounds stay as
         # they were without them
         for k, chosen in enumerate((groups, fold.extra)):
+            if extra_only and k == 0:
+                continue
             local_groups = {g: [(np.array([local[i] for i in a]),
                                  np.array([local[i] for i in p])) for a, p in pairs]
                             for g, pairs in chosen.items()}

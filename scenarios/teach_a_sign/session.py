@@ -4,7 +4,8 @@ the robot, each call one step a person asks for.
 A synthetic demonstration is a simulated performer's glove session written as BVH and read
 back through `demonstration_from_file`, exactly the path a real recording takes. A new
 library's embedder is the scenario's own component spec (`TeachConfig.embedder`, default
-the quick preset's), trained once and kept in the library with the spec that made it.
+the standard preset's, the same as quick's), trained once and kept in the library with
+the spec that made it.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ class TeachConfig:
     robot: str = "rasa"
     engine: str = "mujoco"
     embedder: Component = field(default_factory=preset_embedder)
-    """Trained for a library that has none yet (the quick preset's embedder)."""
+    """Trained for a library that has none yet (the standard preset's embedder)."""
 
 
 @dataclass(frozen=True)

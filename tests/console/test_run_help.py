@@ -13,7 +13,7 @@ import run_scenarios
 import executors
 import scenarios
 from console.cli import main
-from console.commands.run import scenario_help
+from console.commands.run_help import scenario_help
 from scenarios.fields import SECTIONS, describe
 
 SCRIPT = Path(__file__).with_name("run_scenarios.py")

@@ -10,10 +10,11 @@ import pytest
 import scenarios
 from common.errors import UserError
 from console.cli import main
+from performers.isl_gestures import PAPER_GESTURES
 from scenarios.components import Component
 from scenarios.config import config_to_dict
 from scenarios.fields import SECTIONS, describe
-from scenarios.isl_act.config import IslActConfig
+from scenarios.isl_act.config import PRESETS, PROTOCOLS, IslActConfig
 
 SCENARIO = scenarios.get("isl-act")
 
@@ -22,7 +23,32 @@ def test_presets_resolve():
     quick, paper = SCENARIO.make_config("quick"), SCENARIO.make_config("paper")
     assert quick.per_gesture < paper.per_gesture and len(paper.gestures) == 20
     assert SCENARIO.key_metric == "accuracy"
-    assert set(SCENARIO.preset_help) == set(SCENARIO.presets)
+    assert set(SCENARIO.preset_help) == set(SCENARIO.presets) == set(SCENARIO.preset_seconds)
+    assert all(seconds > 0 for seconds in SCENARIO.preset_seconds.values())
+    assert SCENARIO.read is not None
+    for name in SCENARIO.presets:
+        assert SCENARIO.preset_protocols(name) == PROTOCOLS, name
+
+
+def test_standard_is_the_earlier_quick_and_quick_a_smoke_run():
+    """`standard` is what `quick` was before presets said what they cost (the docs'
+    figures are measured on it); `quick` signs the paper's 8 gestures on smaller frames."""
+    assert PRESETS["standard"] == {"per_gesture": 4, "performers": 4, "fps": 10.0,
+                                   "demo_videos": 2}
+    quick, standard = SCENARIO.make_config("quick"), SCENARIO.make_config("standard")
+    assert quick.gestures == PAPER_GESTURES and len(standard.gestures) == 20
+    assert (quick.width, quick.height, quick.fps) == (240, 180, 8.0) and standard.fps == 10
+
+
+def test_an_earlier_config_without_protocols_still_loads(tmp_path):
+    """A recorded config.toml of an earlier version: every protocol, `compare_flow`
+    turning the flow comparison off as it did."""
+    path = tmp_path / "config.toml"
+    path.write_text("per_gesture = 4\nperformers = 4\nfps = 10.0\ndemo_videos = 2\n"
+                    "compare_flow = false\n")
+    config = SCENARIO.make_config(config_file=path)
+    assert config.protocols == PROTOCOLS and not config.compare_flow
+    assert SCENARIO.make_config("standard", overrides={"compare_flow": "false"}) == config
 
 
 def test_every_field_has_help_a_section_and_a_constraint():

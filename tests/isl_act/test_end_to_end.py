@@ -1,12 +1,13 @@
-"""The quick preset end to end, lighting invariance, and the `hri` commands."""
+"""The quick preset end to end (one run, shared: `conftest.quick_run`), lighting
+invariance, the default model, and the `hri` commands."""
 
 from __future__ import annotations
 
 import json
-import os
 
 import numpy as np
 import pytest
+from isl_runs import TINY
 
 import scenarios
 import scenarios.isl_act.model as model_module
@@ -17,7 +18,6 @@ from performers.isl_signer import SIGNER, make_performers, perform
 from recognizers.isl_model import load_model
 from robots import get_robot
 from scenarios.config import build_config, config_to_dict
-from scenarios.events import Recorder
 from scenarios.isl_act.config import PRESETS, IslActConfig
 from scenarios.isl_act.data import histograms, set_motion, synthetic_set
 from scenarios.isl_act.model import (
@@ -30,27 +30,15 @@ from sensors.video import write_video
 
 pytestmark = pytest.mark.slow
 FLOOR = 0.75  # held-out-performer accuracy the quick preset must reach (the paper: ~0.90)
+TABLES = {"accuracy", "bins_18_vs_36", "flow_methods", "per_gesture", "confusion",
+          "by_performer", "by_illumination", "demo"}
 
 
-@pytest.fixture(scope="module")
-def quick(isl_cache):
-    scenario = scenarios.get("isl-act")
-    config = scenario.make_config("quick")
-    events = Recorder()
-    return config, scenario.run(config, events), events
-
-
-@pytest.fixture(scope="module")
-def quick_model(quick, tmp_path_factory):
-    folder = tmp_path_factory.mktemp("model")
-    for name, data in quick[1].files.items():
-        if name.startswith("model/"):
-            (folder / name.split("/", 1)[1]).write_bytes(data)
-    return folder
-
-
-def test_quick_preset_reaches_the_floor_and_the_papers_patterns(quick):
-    config, result, events = quick
+def test_quick_preset_reaches_the_floor_and_the_papers_patterns(quick_run):
+    config, result, events = quick_run
+    videos, classes = config.per_gesture * len(config.gestures), len(config.gestures)
+    assert set(result.tables) == TABLES and set(result.figures) == {"feature_space",
+                                                                     "patterns"}
     m = result.metrics
     for key in ("accuracy", "accuracy.18bins", "accuracy.36bins", "accuracy.1nn",
                 "accuracy.illumination_held_out"):
@@ -60,11 +48,11 @@ def test_quick_preset_reaches_the_floor_and_the_papers_patterns(quick):
     assert m["accuracy.farneback"] > m["accuracy.block"]  # dense flow serves better
     assert m["accuracy.1nn"] >= FLOOR - 0.1  # the 1-NN is reported and works too
     confusion = result.tables["confusion"]
-    assert len(confusion) == 20 and sum(sum(v for k, v in row.items() if k != "true")
-                                        for row in confusion) == 80
+    assert len(confusion) == classes and sum(sum(v for k, v in row.items() if k != "true")
+                                             for row in confusion) == videos
     assert {r["bins"] for r in result.tables["bins_18_vs_36"]} == {18, 36}
     assert {r["performer"] for r in result.tables["by_performer"]} == {"p0", "p1", "p2", "p3"}
-    assert len(result.figures["feature_space"].series) == 21  # 20 gestures + their means
+    assert len(result.figures["feature_space"].series) == classes + 1  # + the means
     demo = result.tables["demo"]
     assert len(demo) == config.demo_videos
     assert any(k.startswith("demo0_1_hoap2_") for k in result.frames)
@@ -75,12 +63,27 @@ def test_quick_preset_reaches_the_floor_and_the_papers_patterns(quick):
     assert meta["classifier"] == "nearest-mean" and meta["config"] == config_to_dict(config)
 
 
-def test_the_quick_run_keeps_its_model_as_the_default(quick, quick_model, capsys):
-    """`hri classify` without `--model` uses the model the quick preset trains: the quick
-    run kept it, recorded with the config that trained it."""
-    config = quick[0]
+def test_the_default_model_is_the_standard_presets():
+    """`hri classify`'s default model is trained as `--preset standard` trains it (all 20
+    gestures; the quick preset is a smoke run on the paper's 8); the protocols a run does
+    do not change the model, nor where it is kept."""
+    standard = scenarios.get("isl-act").make_config("standard")
+    assert model_module.DEFAULT_MODEL_PRESET == "standard"
+    assert default_model_config() == standard and len(standard.gestures) == 20
+    fewer = scenarios.get("isl-act").make_config(
+        "standard", overrides={"protocols": "held-out-performer,robot"})
+    assert default_model_folder(fewer) == default_model_folder()
+
+
+def test_a_run_of_the_default_config_keeps_its_model(quick_run, quick_model, capsys,
+                                                     monkeypatch):
+    """`hri classify` without `--model` uses the model the default model's preset trains
+    (made `quick` here, as for the shared run): that run kept it, recorded with the config
+    that trained it."""
+    monkeypatch.setattr(model_module, "DEFAULT_MODEL_PRESET", "quick")
+    config = quick_run[0]
     assert default_model_folder().is_dir()
-    assert "kept as the default model of `hri classify`" in quick[2].logs
+    assert "kept as the default model of `hri classify`" in quick_run[2].logs
     model = default_model()
     run_model = load_model(quick_model)
     assert model.config == run_model.config == config_to_dict(config)
@@ -110,58 +113,17 @@ def test_the_default_model_trains_on_first_use(isl_cache, monkeypatch):
     assert not keep_default_model(build_config(IslActConfig, PRESETS["quick"]), model)
 
 
-TINY = {"gestures": ("go", "sweep", "shoot", "quiet_down"), "per_gesture": 2,
-        "performers": 2, "fps": 6.0, "width": 240, "height": 180, "demo_videos": 1}
-
-
-def test_same_seed_same_run(isl_cache, tmp_path):
-    """The whole chain (render → video files → features → protocols) twice from nothing:
-    the same numbers. A tiny config, the quick preset's code path."""
-    scenario = scenarios.get("isl-act")
-    results = []
-    for run in range(2):
-        os.environ["HRI_CACHE_DIR"] = str(tmp_path / f"cache{run}")  # render both times
-        try:
-            results.append(scenario.run(scenario.make_config(overrides=TINY), Recorder()))
-        finally:
-            os.environ["HRI_CACHE_DIR"] = str(isl_cache)
-    assert results[0].metrics == results[1].metrics
-    assert results[0].tables["confusion"] == results[1].tables["confusion"]
-    other = scenario.run(scenario.make_config(overrides={**TINY, "seed": 1}), Recorder())
-    assert other.tables["demo"] != results[0].tables["demo"] or \
-        other.metrics != results[0].metrics  # another seed, other videos
-
-
-def test_a_registered_classifier_by_name(isl_cache):
-    """Any registered recognizer classifies, with its parameters, through the whole run:
-    the table and metrics name it, the demo has no distance (it has no `distances`), the
-    model folder records it."""
-    scenario = scenarios.get("isl-act")
-    config = scenario.make_config(overrides={
-        **TINY, "classifier": "angle-knn", "classifier.n_neighbors": "1",
-        "compare_classifiers": "1nn"})
-    result = scenario.run(config, Recorder())
-    m = result.metrics
-    assert m["accuracy"] == m["accuracy.angle_knn"] and "accuracy.1nn" in m
-    assert "accuracy.nearest_mean" not in m
-    assert {r["classifier"] for r in result.tables["accuracy"]} == {"angle-knn", "1nn"}
-    assert set(result.tables["bins_18_vs_36"][0]) == {"bins", "angle-knn", "1nn"}
-    assert result.tables["demo"][0]["distance"] is None
-    meta = json.loads(result.files["model/isl_model.json"])
-    assert meta["classifier"] == "angle-knn" and meta["classifier_params"]["n_neighbors"] == 1
-    assert meta["config"]["classifier"] == {"name": "angle-knn", "n_neighbors": 1,
-                                            "impute_missing": False, "missing": "mean"}
-
-
-def test_one_gesture_under_two_lights_is_one_class(quick, quick_model):
-    model = load_model(quick_model)
-    newcomer = make_performers(5, seed=quick[0].seed)[4]  # not among the quick set's four
+def test_one_gesture_under_two_lights_is_one_class(quick_run, quick_model):
+    """A newcomer's GO under a bright and a dim light, filmed as the training videos were
+    (their frame size and rate), is GO both times."""
+    config, model = quick_run[0], load_model(quick_model)
+    newcomer = make_performers(5, seed=config.seed)[4]  # not among the quick set's four
     predictions = []
     with make_engine("mujoco") as engine:
         engine.load(get_robot(SIGNER))
         for light in ("bright", "dim"):
             video = perform(engine, gesture("go"), newcomer, light, np.random.default_rng(3),
-                            fps=quick[0].fps)
+                            config.width, config.height, config.fps)
             predictions.append(model.predict_video(video).gesture)
     assert predictions == ["go", "go"]
 
@@ -176,7 +138,7 @@ def test_hri_classify_with_a_model(quick_model, tmp_path, capsys):
     write_video(path, video, 8.0)
     assert main(["--json", "classify", "--video", str(path), "--model", str(quick_model)]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["gesture"] == "go" and out["action"] == "walking"  # 640×480 → 320×240
+    assert out["gesture"] == "go" and out["action"] == "walking"  # 640×480 → 240×180
     assert out["model"]["classifier"] == "nearest-mean" and out["model"]["bins"] == 18
     assert out["distance"] == min(out["distances"].values())
     (tmp_path / "bad.mp4").write_bytes(b"nothing")

@@ -19,7 +19,9 @@ from scenarios.rps_match.roshambo import (
     adapted,
     calibrated,
     curve_rows,
+    fit_job,
     fitted,
+    loso_fits,
     per_gesture,
     person_protocols,
 )
@@ -27,6 +29,7 @@ from scenarios.rps_match.roshambo_interference import (
     GAINS,
     NEW_PERSON,
     ROTATION,
+    interference_fits,
     interference_rows,
 )
 
@@ -169,6 +172,39 @@ def test_a_person_with_one_session_is_scored_but_not_calibrated():
     assert [r["interference"] for r in rows] == [ROTATION, GAINS, NEW_PERSON]
 
 
+class _Maker:
+    """A component stand-in for `fit_job`: builds a fresh model, as a config's would."""
+
+    def __init__(self, cls: type) -> None:
+        self.cls = cls
+
+    def build(self, seed: int = 0):
+        return self.cls()
+
+
+def test_models_fitted_beforehand_as_jobs_score_as_models_fitted_in_place():
+    """The protocol fits every model as a job of the run's batch (`loso_fits`,
+    `interference_fits`), then scores them: the same tables as fitting them in place,
+    the run's generator drawn alike."""
+    data = people(noise=2.0)
+    data = data.take((data.subject != 1) | (data.session == 1))
+    models = {"nm": WindowMeans, "ad": Adapting}
+    plan = loso_fits(data) + interference_fits(data)
+    assert [fit for fit, _, _ in plan] == [("loso", 1), ("loso", 2), ("loso", 3), (ROTATION,),
+                                           (NEW_PERSON, 1), (NEW_PERSON, 2), (NEW_PERSON, 3)]
+    assert interference_fits(data.take(data.session == 1)) == []  # one session: none
+    fits = {(*fit, key): fit_job(_Maker(cls), 0, windows, per_session)
+            for key, cls in models.items() for fit, windows, per_session in plan}
+    settings = UpdateSettings(eta=5)
+    for kwargs in ({}, {"fits": fits}):
+        rng = np.random.default_rng(0)
+        out = (person_protocols(data, models, rng, **kwargs),
+               interference_rows(data, models, settings, rng, **kwargs), rng.random())
+        if not kwargs:
+            in_place = out
+    assert out == in_place
+
+
 def test_one_person_is_refused_in_one_line(tmp_path):
     rng = np.random.default_rng(0)
     np.save(tmp_path / "subject01_session01_emg.npy", rng.integers(-50, 50, (600, 8)))
@@ -199,12 +235,8 @@ def test_a_model_that_is_not_an_emg_classifier_is_refused_before_any_work(field,
 
 @pytest.mark.slow
 @pytest.mark.data
-def test_every_protocol_on_roshambo(data_dir):
-    scenario = scenarios.get("rps-match")
-    config = scenario.make_config("roshambo", overrides={
-        "data_dir": str(data_dir), "emg.epochs": 4, "finetune_epochs": 5})
-    events = Recorder()
-    result = scenario.run(config, events)
+def test_every_protocol_on_roshambo(roshambo_run):
+    config, result, events = roshambo_run.config, roshambo_run.result, roshambo_run.events
     assert "table1" not in result.tables and "table3" not in result.tables  # Roshambo alone
     keys = list(model_keys(config))
     assert len(result.tables["roshambo_loso"]) == 5

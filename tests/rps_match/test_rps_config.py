@@ -59,9 +59,10 @@ def test_old_flat_names_set_the_component_parameters():
 
 def test_presets_set_the_emg_budget_and_fair_play_alone():
     assert SCENARIO.make_config("paper").emg.param_dict() == {"epochs": 15}
-    assert SCENARIO.make_config("quick").seconds == 30.0
+    assert SCENARIO.make_config("standard").seconds == 30.0  # the former quick
+    assert SCENARIO.make_config("quick").seconds < 30.0  # a smoke run now
     fair = SCENARIO.make_config("fairplay")
-    assert fair.stages == ("fairplay",) and fair.humans == "shared"
+    assert fair.protocols == ("fairplay",) and fair.humans == "shared"
     assert [a.name for a in compared_agents(fair)] == sorted(fair.fairplay_agents)
     assert set(fair.fairplay_agents) == {"q-learning", "frequency", "markov-1",
                                          "markov-joint", "multi-markov", "iocaine"}
@@ -133,8 +134,11 @@ def test_a_recorded_config_builds_back_to_the_same_config(tmp_path):
     ({"agent.max_order": "9"}, r"^agent\.max_order: 9 is outside its range \(\[1, 8\]\)$"),
     ({"agent.guard": "-1"}, r"^agent\.guard: -1\.0 is outside its range \(≥ 0\)$"),
     ({"fairplay_agents": "iocaine,dqn"}, r"^field 'fairplay_agents': 'dqn' is not one of"),
-    ({"stages": "robot"}, r"^field 'stages': the robot rounds and the sensor round need"),
     ({"stages": "fairplay,paper"}, r"^field 'stages': 'paper' is not one of"),
+    ({"protocols": "rl,table9"},
+     r"^field 'protocols': 'table9' is not one of fairplay, interference, "),
+    ({"protocols": "rl", "leap_source": "a.jsonl", "myo_source": "b.csv"},
+     r"^field 'leap_source': the sensor round is part of the protocol 'robot'"),
     ({"robot_play": "cheat"}, r"^field 'robot_play': 'cheat' is not one of fair, answer$"),
     ({"emg": "nope"}, r"^field 'emg': unknown recognizer 'nope'"),
     ({"emg.bogus": "1"}, r"^emg\.bogus: unknown parameter of EmgCNN"),

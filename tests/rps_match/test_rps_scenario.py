@@ -1,10 +1,14 @@
-"""End to end: the scenario's metrics and tables, the robot's frames, `hri data rps`."""
+"""End to end: the scenario's metrics and tables, the robot's frames, `hri data rps`.
+
+The whole run at the small budget is the session's `small_run` (conftest); the older
+`stages` (recognition, robot) still choose what runs."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 import torch
+from rps_runs import SMALL
 
 import scenarios
 from common.errors import UserError
@@ -21,8 +25,6 @@ from sensors.leap import read_leap, write_leap
 from sensors.myo import read_myo_csv
 
 torch.set_num_threads(1)
-SMALL = {"seconds": 8.0, "emg.epochs": 6, "rl_epochs": (1000, 5000), "league_rounds": 400,
-         "robot_rounds": 3, "frame_size": 96}
 
 
 def _metric_names(config) -> set[str]:
@@ -40,11 +42,8 @@ def _metric_names(config) -> set[str]:
 
 
 @pytest.mark.slow
-def test_scenario_runs_and_reports_every_metric():
-    scenario = scenarios.get("rps-match")
-    config = scenario.make_config("quick", overrides=SMALL)
-    events = Recorder()
-    result = scenario.run(config, events)
+def test_scenario_runs_and_reports_every_metric(small_run):
+    config, result, events = small_run.config, small_run.result, small_run.events
     assert _metric_names(config) <= set(result.metrics)
     assert all(0.0 <= result.metrics[k] <= 1.0 for k in _metric_names(config))
     assert result.metrics["rl.qlearning.3-0-0.win"] == 1.0
@@ -65,6 +64,7 @@ def test_scenario_runs_and_reports_every_metric():
     for row in result.tables["robot_rounds"]:
         assert f"round{row['round']:02d}-{row['human']}-vs-{row['robot']}" in result.frames
     assert events.progress_calls[-1][0] == events.progress_calls[-1][1]
+    assert "sensor_round" not in result.tables  # no leap_source
     _assert_the_agent_played(config, result.tables["robot_rounds"])
     assert config_to_dict(result.config)["emg"]["epochs"] == 6
 
@@ -92,11 +92,14 @@ def _labelled_leap_folder(folder, people: int = 2, seconds: float = 3.0):
 @pytest.mark.slow
 def test_the_paper_robot_answers_stages_can_be_left_out_and_leap_eval_scores(tmp_path):
     scenario = scenarios.get("rps-match")
-    config = scenario.make_config("quick", overrides={
+    config = scenario.make_config("standard", overrides={
         **SMALL, "robot_play": "answer", "stages": "recognition,robot", "train_subjects": 3,
         "leap_eval": str(_labelled_leap_folder(tmp_path))})
+    assert config.protocols == ("recognition", "interference", "occlusion", "leap-eval",
+                                "robot")  # what the stages recognition and robot ran
     result = scenario.run(config, Recorder())
     assert "table3" not in result.tables and "league" not in result.tables
+    assert {"table1", "interference", "occlusion"} <= set(result.tables)
     assert len(result.tables["robot_rounds"]) == 3
     _assert_the_agent_played(config, result.tables["robot_rounds"])
     assert sorted(r["file"] for r in result.tables["leap_eval"]) == sorted(
@@ -106,10 +109,12 @@ def test_the_paper_robot_answers_stages_can_be_left_out_and_leap_eval_scores(tmp
             } | {"leap_eval.file_accuracy"} <= set(result.metrics)
 
 
-def test_leap_eval_needs_recognition_and_an_existing_folder(tmp_path, capsys):
+def test_leap_eval_needs_its_protocol_and_an_existing_folder(tmp_path, capsys):
     scenario = scenarios.get("rps-match")
-    with pytest.raises(UserError, match=r"^field 'leap_eval': .* needs the stage 'recognition'"):
-        scenario.make_config(overrides={"leap_eval": str(tmp_path), "stages": "rl"})
+    for protocols in ({"stages": "rl"}, {"protocols": "recognition,rl"}):
+        with pytest.raises(UserError, match=r"^field 'leap_eval': .* the protocol "
+                                            r"'leap-eval', which protocols leaves out"):
+            scenario.make_config(overrides={"leap_eval": str(tmp_path), **protocols})
     code = main(["run", "rps-match", "--preset", "quick", "--runs-dir", str(tmp_path / "runs"),
                  "--leap-eval", str(tmp_path / "missing")])
     err = capsys.readouterr().err.strip()

@@ -22,9 +22,9 @@ from sensors.myo import write_myo_csv
 SCENARIO = scenarios.get("rps-match")
 
 
-def test_default_session_is_the_quick_preset_and_its_agent_commits_first():
+def test_default_session_is_the_standard_preset_and_its_agent_commits_first():
     session = play.PlaySession()
-    assert session.config == SCENARIO.make_config("quick")
+    assert session.config == SCENARIO.make_config("standard")  # the former quick
     game = session.game
     assert isinstance(game.agent, IocaineAgent)
     for _ in range(30):  # a person who always shows rock
@@ -68,7 +68,7 @@ def test_the_q_learning_agent_shows_its_q_table():
 
 
 def test_changing_the_player_plays_it_and_records_it():
-    config = SCENARIO.make_config("quick", overrides={"responder.alpha": 0.5})
+    config = SCENARIO.make_config("standard", overrides={"responder.alpha": 0.5})
     session = play.PlaySession(config)
     session.change(robot_play="answer", responder="sarsa", robot_ratio="3:2:1")
     assert isinstance(session.game.agent, SarsaResponder)

@@ -8,6 +8,7 @@ import sqlite3
 
 import numpy as np
 import pytest
+from teach_runs import write_auslan_session
 
 import scenarios
 from common.errors import UserError
@@ -55,22 +56,12 @@ def test_malformed_tsd_names_file_and_line(tmp_path) -> None:
         load_auslan(tmp_path)
 
 
-def _write_session(folder, signs: tuple[str, ...], takes: int = 2) -> None:
-    """A session of random glove frames (22 numbers a line), `takes` files a sign."""
-    rng = np.random.default_rng(0)
-    folder.mkdir(parents=True)
-    for sign in signs:
-        for k in range(1, takes + 1):
-            lines = ["\t".join(f"{v:.4f}" for v in row) for row in rng.random((30, 22))]
-            (folder / f"{sign}-{k}.tsd").write_text("\n".join(lines) + "\n")
-
-
 def test_a_session_folder_without_recordings_is_named(tmp_path) -> None:
     (tmp_path / "auslan" / "tctodd1").mkdir(parents=True)
     (tmp_path / "auslan" / "tctodd1" / "README").write_text("nothing here")
     with pytest.raises(UserError, match=r"no Auslan recordings \(<sign>-<k>.tsd\) in .*tctodd1"):
         load_auslan(tmp_path)
-    _write_session(tmp_path / "auslan" / "tctodd2", ("cold",))
+    write_auslan_session(tmp_path / "auslan" / "tctodd2", ("cold",))
     with pytest.raises(UserError, match="of the signs asked"):
         load_auslan(tmp_path, signs=("hot",))
 
@@ -78,7 +69,7 @@ def test_a_session_folder_without_recordings_is_named(tmp_path) -> None:
 def test_too_few_signs_for_the_class_disjoint_folds_is_refused(tmp_path) -> None:
     """Every fold needs two signs it never trained on for its rounds: three signs cannot
     make two folds, four can."""
-    _write_session(tmp_path / "auslan" / "tctodd1", ("cold", "hot", "wet"))
+    write_auslan_session(tmp_path / "auslan" / "tctodd1", ("cold", "hot", "wet"))
     scenario = scenarios.get("teach-a-sign")
     config = scenario.make_config(None, overrides={
         "dataset": "auslan", "data_dir": str(tmp_path), "auslan_folds": "2"})
@@ -91,7 +82,7 @@ def _tiny_run(root, hand: str = "right"):
     """A tiny teach-a-sign run on four random-glove signs over two sessions, as
     `hri run` writes it (its checkpoint, config and metrics)."""
     for session in ("tctodd1", "tctodd2"):
-        _write_session(root / "auslan" / session, ("cold", "hot", "wet", "dry"), takes=3)
+        write_auslan_session(root / "auslan" / session, ("cold", "hot", "wet", "dry"), takes=3)
     assert main(["run", "teach-a-sign", "--runs-dir", str(root / "runs"), "--executor",
                  "serial", "--set", "dataset=auslan", "--set", f"data_dir={root}",
                  "--set", f"hand={hand}",
@@ -115,7 +106,7 @@ def test_both_gloves_are_read_recognised_together_and_kept_by_the_library(
     reads both gloves of a new file. The baselines read the imitated (right) glove only."""
     from scenarios.teach_a_sign.data import OTHER_REFERENCE_METRIC, REFERENCE_METRIC
 
-    _write_session(tmp_path / "auslan" / "tctodd1", ("cold",), takes=1)
+    write_auslan_session(tmp_path / "auslan" / "tctodd1", ("cold",), takes=1)
     cold = (tmp_path / "auslan" / "tctodd1" / "cold-1.tsd").read_text().splitlines()
     hot = []
     for line in cold:

@@ -1,14 +1,10 @@
-"""The episodes' bound: one network per person, never trained on that person's takes."""
+"""The episodes' bound: one network per person, never trained on that person's takes
+(its whole run: `test_scenario.py`, on the shared `micro` run)."""
 
 from __future__ import annotations
 
-from collections import Counter
-
 import numpy as np
-import pytest
 
-import scenarios
-from scenarios import Recorder
 from scenarios.teach_a_sign.bound import bound_jobs, people
 from scenarios.teach_a_sign.data import Demos
 from scenarios.teach_a_sign.unseen import Vocabulary
@@ -37,22 +33,3 @@ def test_each_persons_network_trains_on_the_pseudo_signs_and_only_the_others_tak
         assert list(y) == [pseudo.labels[i - 100] if i >= 100 else paper.labels[i]
                            for i in ids]
         assert list(X_val[:, 0, 0].astype(int)) == [102, 105] and list(y_val) == ["z", "z"]
-
-
-@pytest.mark.slow
-def test_the_bound_scores_every_episode_query_with_the_network_that_never_saw_its_person(
-) -> None:
-    scenario = scenarios.get("teach-a-sign")
-    config = scenario.make_config(None, overrides={
-        "performers": 3, "repeats": 2, "folds": 1, "strict_folds": 0, "performer_folds": 0,
-        "rounds": 50, "eval_repeats": 1, "width": 4, "max_epochs": 2, "episodes": 1,
-        "dtw_step": 4, "vocabulary": 20, "episode_bound": True})
-    result = scenario.execute(config, Recorder())
-    m = result.metrics
-    for key in ("recognised", "unknown_rejected", "best_cut.recognised"):
-        assert 0.0 <= m[f"episodes.bound.{key}"] <= 1.0
-    # the same queries as the episodes, each once: (sign, teacher, shown by)
-    asked = [(r["taught"], r["teacher"], r["shown_by"]) for r in result.tables["episodes"]]
-    bound = [(r["taught"], r["teacher"], r["shown_by"])
-             for r in result.tables["episodes_bound"]]
-    assert Counter(bound) == Counter(asked)

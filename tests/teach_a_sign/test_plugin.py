@@ -13,9 +13,11 @@ from pathlib import Path
 import pytest
 
 PLUGINS = Path(__file__).resolve().parents[1] / "recognizers" / "plugins"
-SMALL = ["--set", "folds=2", "--set", "strict_folds=0", "--set", "performer_folds=0",
-         "--set", "rounds=50", "--set", "eval_repeats=1", "--set", "episodes=1",
-         "--set", "vocabulary=30"]  # strict-unseen still runs, on a small vocabulary
+SMALL = ["--set", "folds=2", "--set", "rounds=50", "--set", "eval_repeats=1",
+         "--set", "episodes=1", "--set", "vocabulary=30",
+         # strict-unseen runs too (the quick preset has loco and the episodes), on a
+         # small vocabulary, and the episodes use its network
+         "--set", "protocols=loco,strict-unseen,episodes"]
 
 
 def _hri(*args: str, runs: Path) -> subprocess.CompletedProcess:
@@ -38,6 +40,7 @@ def test_a_plugin_recognizer_runs_the_quick_preset(tmp_path) -> None:
     m = results["metrics"]
     assert 0.25 < m["toy-embedder.test.4way"] <= 1.0  # scored beside the baselines
     assert {"dtw.test.4way", "raw.test.4way", "episodes.recognised"} <= set(m)
+    assert 0.0 <= m["strict_unseen.toy-embedder.16way"] <= 1.0
     assert "embedder = " not in (run_dir / "config.toml").read_text()  # a [embedder] table
     # the recorded config repeats the run — with the plugin named again
     again = _hri("--json", "--plugin", "toy_recognizer", "run", "teach-a-sign", "--config",

@@ -1,18 +1,20 @@
-"""teach-a-sign end to end: the protocol on a small budget, and the quick preset."""
+"""teach-a-sign end to end: every protocol on a tiny budget (the shared `micro` runs of
+`conftest.py`), Auslan, and the config's fields (the presets' runs:
+`test_teach_presets.py`)."""
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import replace
 
 import numpy as np
 import pytest
+from teach_runs import MICRO, run_scenario, tables_of
 
 import scenarios
 from common.errors import UserError
 from console.cli import main
 from console.rundir import write_run
-from executors import Execution
-from scenarios import Recorder
 from scenarios.teach_a_sign import embedder as embedder_module
 from scenarios.teach_a_sign.data import synthetic_demos
 from scenarios.teach_a_sign.embedder import load_checkpoint
@@ -20,36 +22,24 @@ from scenarios.teach_a_sign.protocol import NWAYS
 from scenarios.teach_a_sign.unseen import vocabulary_split
 
 RECOGNIZERS = ("cnn", "dtw", "raw")  # the default embedder and baselines, as labelled
-
-MICRO = {"performers": 3, "repeats": 2, "folds": 2, "strict_folds": 1,
-         "performer_folds": 1, "rounds": 100, "eval_repeats": 2, "width": 4,
-         "max_epochs": 3, "learning_rate": 0.05, "episodes": 0, "dtw_step": 4,
-         "vocabulary": 20}
-
-
-def _run(preset: str | None, execution: Execution | None = None, **overrides):
-    scenario = scenarios.get("teach-a-sign")
-    config = scenario.make_config(preset, overrides=overrides)
-    events = Recorder()
-    return scenario.execute(config, events, execution), events
-
-
 @pytest.mark.slow
-def test_protocol_end_to_end_is_deterministic_and_complete(tmp_path, monkeypatch) -> None:
-    monkeypatch.setenv("HRI_CACHE_DIR", str(tmp_path / "cache"))
-    first, events = _run(None, **MICRO)
-    # the folds as cells on a local process pool: the same numbers as the serial run
-    second, _ = _run(None, Execution("local", workers=2), **MICRO)
-    assert first.metrics == second.metrics
+def test_every_protocol_reports_its_tables_and_metrics(micro) -> None:
+    first, events = micro.result, micro.events
     for rec in RECOGNIZERS:
         for group in ("test", "train"):
             for n in NWAYS:
                 assert 0.0 <= first.metrics[f"{rec}.{group}.{n}way"] <= 1.0
         for n in NWAYS:
             assert f"strict.{rec}.{n}way" in first.metrics
+            assert f"performer.{rec}.{n}way" in first.metrics
             assert 0.0 <= first.metrics[f"strict_unseen.{rec}.{n}way"] <= 1.0
             assert 0.0 <= first.metrics[f"strict_unseen_performer.{rec}.{n}way"] <= 1.0
     assert {"segmentation.precision", "segmentation.recall"} <= set(first.metrics)
+    # every synthetic protocol (cross-session is Auslan's: off, and said so)
+    assert set(first.tables) == tables_of("loco", "strict", "performer", "strict-unseen",
+                                        "episodes", "bound")
+    assert any("protocol cross-session is off: the synthetic performers record no "
+               "sessions" in line for line in events.logs)
     table1 = first.tables["table1"]
     assert [(r["recognizer"], r["group"]) for r in table1] == [
         (rec, g) for rec in RECOGNIZERS for g in ("Test", "Train")]
@@ -59,6 +49,21 @@ def test_protocol_end_to_end_is_deterministic_and_complete(tmp_path, monkeypatch
     assert "learning_curves" in first.figures and events.progress_calls
     assert first.config.dataset == "synthetic"
     assert [r["group"] for r in first.tables["strict_unseen"]][:2] == ["Test", "Performer"]
+    # the episodes ran on the strict-unseen network (it was trained): its open set kept
+    assert "models/cnn_strict_unseen.cohort.npy" in first.files
+    assert {"episodes.recognised", "open_set.normalised_threshold"} <= set(first.metrics)
+
+
+@pytest.mark.slow
+def test_a_pool_of_two_gives_the_serial_runs_numbers(micro, micro_local) -> None:
+    assert micro.result.metrics == micro_local.result.metrics
+    assert micro.result.tables == micro_local.result.tables
+
+
+@pytest.mark.slow
+def test_the_runs_networks_are_kept_and_teach_a_library(micro, tmp_path, monkeypatch) -> None:
+    monkeypatch.setenv("HRI_CACHE_DIR", str(micro.cache))
+    first, events = micro.result, micro.events
     # the run's checkpoints carry their hyper-parameters (width 4 here, not the default
     # 32), so a new library can be taught from them as docs/teach-a-sign.md says
     run = write_run(first, tmp_path / "runs")
@@ -95,51 +100,26 @@ def _no_training(*_, **__):
 
 
 @pytest.mark.slow
-def test_quick_preset_cnn_beats_both_baselines_and_robot_performs() -> None:
-    # on a pool of 2 (the numbers of a serial run, see the test above), so the folds
-    # overlap the pseudo-sign training, which half the preset's vocabulary keeps short
-    result, _ = _run("quick", Execution("local", workers=2), vocabulary=100)
+def test_the_bound_scores_every_episode_query_with_the_network_that_never_saw_its_person(
+        micro) -> None:
+    result = micro.result  # every protocol, `episode_bound = true`
     m = result.metrics
-    for n in (4, 16):
-        assert m[f"cnn.test.{n}way"] > m[f"dtw.test.{n}way"], n
-        assert m[f"cnn.test.{n}way"] > m[f"raw.test.{n}way"], n
-    # the paper's pattern: accuracy falls as n grows
-    assert m["cnn.test.4way"] > m["cnn.test.8way"] > m["cnn.test.16way"]
-    # strict-unseen: trained on pseudo-signs only, the CNN beats both baselines on the
-    # 16 paper signs at every n, for any pair and for a sign taught by somebody else
-    for prefix in ("strict_unseen", "strict_unseen_performer"):
-        for n in NWAYS:
-            for baseline in ("dtw", "raw"):
-                assert m[f"{prefix}.cnn.{n}way"] >= m[f"{prefix}.{baseline}.{n}way"] + 0.05
-    # one-shot episodes with that network: every person teaches 3 signs, the others show
-    # them, everyone shows the untaught ones (seed 0, full vocabulary: 0.96 / 0.89; the
-    # threshold lets `open_set_recall` 0.95 of held-out pseudo-signs' cross-person matches
-    # through, unseen.open_set_threshold)
-    assert m["episodes.recognised"] >= 0.6
-    assert m["episodes.unknown_rejected"] >= 0.6
-    # the libraries cut S-norm scores (a cohort of the pseudo-signs it trained on); the
-    # plain-distance rule on the same lessons is scored beside them
-    assert np.isfinite(m["open_set.normalised_threshold"])
-    assert 0.0 <= m["episodes.plain.recognised"] <= 1.0
-    # what the best threshold of all recognises at 90 % of the untaught rejected
-    assert 0.0 <= m["episodes.best_cut.recognised"] <= 1.0
-    assert all(row["nearest"] != "unknown" for row in result.tables["episodes"])
-    assert all("score" in row for row in result.tables["episodes"])
-    assert "cnn_strict_unseen" in result.models
-    assert m["imitation.hand_position_error_m"] < 0.03
-    assert m["imitation.parity_mean_rad"] < 0.05
-    frames = [k for k in result.frames if k.startswith("perform_")]
-    assert len(frames) >= 9 and all(result.frames[k].std() > 1 for k in frames)
-    assert "cnn" in result.models
-    assert np.isfinite(m["open_set.threshold"])
+    for key in ("recognised", "unknown_rejected", "best_cut.recognised"):
+        assert 0.0 <= m[f"episodes.bound.{key}"] <= 1.0
+    # the same queries as the episodes, each once: (sign, teacher, shown by)
+    asked = [(r["taught"], r["teacher"], r["shown_by"]) for r in result.tables["episodes"]]
+    bound = [(r["taught"], r["teacher"], r["shown_by"])
+             for r in result.tables["episodes_bound"]]
+    assert Counter(bound) == Counter(asked)
 
 
 @pytest.mark.slow
 @pytest.mark.data
 def test_auslan_runs_the_same_protocol(data_dir) -> None:
-    result, _ = _run(None, dataset="auslan", data_dir=str(data_dir), auslan_signs=12,
-                     auslan_folds=2, rounds=100, eval_repeats=1, width=4, max_epochs=5,
-                     learning_rate=0.05, episodes=0, dtw_step=4)
+    result, events = run_scenario(None, dataset="auslan", data_dir=str(data_dir),
+                                  auslan_signs=12, auslan_folds=2, rounds=100,
+                                  eval_repeats=1, width=4, max_epochs=5, learning_rate=0.05,
+                                  episodes=0, dtw_step=4)
     assert result.config.dataset == "auslan"
     assert 0.25 < result.metrics["cnn.test.4way"] <= 1.0
     assert "strict.cnn.4way" not in result.metrics  # Auslan folds are already class-disjoint
@@ -148,6 +128,11 @@ def test_auslan_runs_the_same_protocol(data_dir) -> None:
         assert 0.25 < result.metrics[f"cross_session.{rec}.4way"] <= 1.0
     assert [r["group"] for r in result.tables["cross_session"]] == ["Cross-session"] * 3
     assert "strict_unseen.cnn.4way" not in result.metrics  # pseudo-signs are synthetic
+    # the default list: the synthetic-only protocols are off on Auslan, and said so
+    assert set(result.tables) == tables_of("loco", "cross-session")
+    off = [line for line in events.logs if line.startswith("protocol ")]
+    assert [line.split()[1] for line in off] == ["strict", "performer", "strict-unseen",
+                                                 "episodes", "bound"]
 
 
 @pytest.mark.slow
@@ -158,9 +143,10 @@ def test_one_auslan_session_runs_without_cross_session_rounds(data_dir, tmp_path
     and said, not reported as 0 or NaN."""
     (tmp_path / "auslan").mkdir()
     (tmp_path / "auslan" / "tctodd2").symlink_to(data_dir / "auslan" / "tctodd2")
-    result, events = _run(None, dataset="auslan", data_dir=str(tmp_path), auslan_signs=12,
-                          auslan_folds=2, rounds=100, eval_repeats=1, width=4, max_epochs=5,
-                          learning_rate=0.05, episodes=2, dtw_step=4)
+    result, events = run_scenario(None, dataset="auslan", data_dir=str(tmp_path),
+                                  auslan_signs=12, auslan_folds=2, rounds=100,
+                                  eval_repeats=1, width=4, max_epochs=5, learning_rate=0.05,
+                                  episodes=2, dtw_step=4)
     m = result.metrics
     assert 0.25 < m["cnn.test.4way"] <= 1.0
     assert not [k for k in m if k.startswith("cross_session.")]
@@ -170,6 +156,17 @@ def test_one_auslan_session_runs_without_cross_session_rounds(data_dir, tmp_path
     assert "episodes.recognised" not in m and "episodes.best_cut.recognised" not in m
     assert 0.0 <= m["episodes.unknown_rejected"] <= 1.0  # the untaught signs are asked
     assert all(np.isfinite(v) for v in m.values())
+
+
+@pytest.mark.slow
+def test_quick_preset_with_the_raw_image_embedder() -> None:
+    """`--set embedder=raw-1nn`: the raw 1-NN is the embedder, scored once, under "raw"."""
+    result, _ = run_scenario("quick", embedder="raw-1nn", folds=2, strict_folds=0,
+                             performer_folds=0, rounds=50, eval_repeats=1, episodes=1,
+                             vocabulary=0)
+    assert {r["recognizer"] for r in result.tables["table1"]} == {"raw", "dtw"}
+    assert "cnn.test.4way" not in result.metrics and "raw.test.4way" in result.metrics
+    assert "episodes.recognised" in result.metrics
 
 
 def test_embedder_and_its_parameters_are_chosen_by_name() -> None:
@@ -196,17 +193,8 @@ def test_embedder_and_its_parameters_are_chosen_by_name() -> None:
     ({"bad_rate": "1.5"}, r"field 'bad_rate': 1\.5 is outside its range \(\[0, 1\]\)"),
     ({"engine": "ode"}, r"field 'engine': 'ode' is not one of mujoco, pybullet"),
     ({"baselines": "dtw-1nn,svm"}, r"field 'baselines': 'svm' is not one of"),
+    ({"protocols": "loco,nosuch"}, r"field 'protocols': 'nosuch' is not one of .*loco"),
 ])
 def test_bad_values_are_refused_with_the_field_named(overrides, message) -> None:
     with pytest.raises(UserError, match=message):
         scenarios.get("teach-a-sign").make_config("quick", overrides=overrides)
-
-
-@pytest.mark.slow
-def test_quick_preset_with_the_raw_image_embedder() -> None:
-    """`--set embedder=raw-1nn`: the raw 1-NN is the embedder, scored once, under "raw"."""
-    result, _ = _run("quick", embedder="raw-1nn", folds=2, strict_folds=0, performer_folds=0,
-                     rounds=50, eval_repeats=1, episodes=1, vocabulary=0)
-    assert {r["recognizer"] for r in result.tables["table1"]} == {"raw", "dtw"}
-    assert "cnn.test.4way" not in result.metrics and "raw.test.4way" in result.metrics
-    assert "episodes.recognised" in result.metrics

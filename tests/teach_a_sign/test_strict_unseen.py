@@ -32,7 +32,7 @@ torch.set_num_threads(1)
 @pytest.mark.slow
 def test_cnn_beats_both_baselines_on_signs_it_never_trained_on() -> None:
     demos = synthetic_demos(performers=4, repeats=2, seed=0)
-    vocabulary = vocabulary_split(120, 4, 1, seed=0, fraction=0.2, signers=8)
+    vocabulary = vocabulary_split(100, 4, 1, seed=0, fraction=0.2, signers=8)
     # the run's 4 people and 4 more sign the pseudo-signs
     assert sorted(set(vocabulary.demos.groups.tolist())) == [f"P{k:02d}" for k in range(1, 9)]
     trained = set(vocabulary.demos.labels[vocabulary.train].tolist())
@@ -40,8 +40,9 @@ def test_cnn_beats_both_baselines_on_signs_it_never_trained_on() -> None:
     assert not trained & set(vocabulary.demos.labels[vocabulary.val].tolist())
     baselines = baseline_distances(demos, ["dtw-1nn", "raw-1nn"], 3)
     both = (True, False)  # the preset's net input, then the plain image
+    # the standard preset's network for 15 of its 40 epochs: enough for the pattern
     jobs = [unseen_job(vocabulary, preset_embedder().build(seed=0).set_params(
-        derivatives=derivatives)) for derivatives in both]
+        derivatives=derivatives, max_epochs=15)) for derivatives in both]
     with Execution("local", workers=2).make() as executor:  # the two trainings side by side
         models = map_jobs(executor, train_fold, jobs)
     stats = {derivatives: summary(score_strict_unseen(
@@ -53,7 +54,7 @@ def test_cnn_beats_both_baselines_on_signs_it_never_trained_on() -> None:
             assert cnn > stats[True][("dtw", group, n)][0] + 0.02, (group, n)
             assert cnn > stats[True][("raw", group, n)][0] + 0.02, (group, n)
         # the rows' rates of change are what tells the unseen signs apart (seed 0: 16-way
-        # 0.84 vs 0.78 any pair, 0.85 vs 0.78 by performer)
+        # 0.80 vs 0.74 any pair, 0.85 vs 0.76 by performer)
         assert cnn > stats[False][("cnn", group, 16)][0] + 0.03, group
 
 

@@ -6,8 +6,11 @@ are grouped by section in collapsibles. bool → Switch, a field with choices (`
 a `Literal`, a `registry=`) → Select, anything else → Input. A component field is a Select
 of the registered names that have the methods it `needs`, with one row per parameter of
 the chosen class under it (`embedder.batch_size`); choosing another component rebuilds the
-rows with the new class's defaults. Every value is checked with `build_config`, the same
-check the CLI and TOML loading use, and its one-line message is shown under its row.
+rows with the new class's defaults. A `protocols` field (`protocol_list`) is a checklist
+of the scenario's registered protocols, each with its help (`widgets.protocol_list`).
+Every value is checked with `build_config`, the same check the CLI and TOML loading use,
+and its one-line message is shown under its row. Any change posts `ConfigForm.Changed`
+(the Configure screen re-estimates the run's wall time on it).
 """
 
 from __future__ import annotations
@@ -19,8 +22,9 @@ from typing import Any
 from rich.text import Text
 from textual.app import ComposeResult
 from textual.containers import Vertical, VerticalScroll
+from textual.message import Message
 from textual.widget import Widget
-from textual.widgets import Collapsible, Input, Label, Select, Static, Switch
+from textual.widgets import Collapsible, Input, Label, Select, SelectionList, Static, Switch
 
 from common.errors import UserError
 from console.tui.widgets.form_rows import (
@@ -33,6 +37,12 @@ from console.tui.widgets.form_rows import (
     row_key,
     state_id,
     widget_id,
+)
+from console.tui.widgets.protocol_list import (
+    ProtocolChecklist,
+    checked_count,
+    count_id,
+    protocol_row,
 )
 from scenarios.components import Component
 from scenarios.config import build_config
@@ -71,7 +81,13 @@ class ConfigForm(VerticalScroll):
     ConfigForm .field-error { color: $error; display: none; padding-left: 28; }
     ConfigForm .field-error.shown { display: block; }
     ConfigForm Input.-invalid { background: $error 30%; }
+    ConfigForm .checked-count { color: $text-muted; }
+    ConfigForm ProtocolChecklist.-invalid { background: $error 30%; }
+    ConfigForm .protocol-about { color: $text-muted; padding-left: 6; }
     """
+
+    class Changed(Message):
+        """A row's value changed (typed, chosen, toggled, checked, or filled in)."""
 
     def __init__(self, config_class: type, config: Any, **kwargs) -> None:
         super().__init__(**kwargs)
@@ -92,12 +108,18 @@ class ConfigForm(VerticalScroll):
 
     def _rows(self, doc: FieldDoc) -> list[Widget]:
         value = getattr(self._initial, doc.name)
+        if self._protocols(doc.name):
+            return protocol_row(doc, self._protocols(doc.name), tuple(value))
         if not doc.component:
             return field_row(doc, value)
         choices = self._component_choices(doc, value)
         box = Vertical(*self._param_widgets(doc.name, value), id=f"params-{doc.name}",
                        classes="component-params")
         return [*field_row(doc, value.name, choices), box]
+
+    def _protocols(self, name: str) -> str:
+        """The scenario whose protocols field `name` lists ("": not a protocols field)."""
+        return self._meta.get(name, {}).get("protocols", "")
 
     def _component_choices(self, doc: FieldDoc, value: Component) -> list[str]:
         needs = self._meta[doc.name].get("needs", ())
@@ -141,6 +163,8 @@ class ConfigForm(VerticalScroll):
                     widget.set_options([(n, n) for n in self._component_choices(doc, value)])
                 widget.value = value.name
                 await self._show_params(doc.name, value)
+            elif isinstance(widget, ProtocolChecklist):
+                widget.value = tuple(value)
             elif isinstance(widget, Input):
                 widget.value = as_text(value)
             elif isinstance(widget, Select):
@@ -148,6 +172,7 @@ class ConfigForm(VerticalScroll):
             else:
                 widget.value = bool(value)
             self.show_error(doc.name, "")
+        self.post_message(self.Changed())
 
     async def on_select_changed(self, event: Select.Changed) -> None:
         """Another component chosen: its parameter rows, with its defaults. (A change
@@ -157,15 +182,27 @@ class ConfigForm(VerticalScroll):
         if kind and event.value == event.select.value != self._shown[name]:
             await self._show_params(name, Component(kind, str(event.value)))
             self.check(name)
+        self.post_message(self.Changed())
 
     def on_switch_changed(self, event: Switch.Changed) -> None:
         key = row_key(event.switch.id or "")
         self.query_one(f"#{state_id(key)}", Label).update(on_off(event.value))
+        self.post_message(self.Changed())
 
     def on_input_changed(self, event: Input.Changed) -> None:
         # (a row of a component just replaced may still report a change: not ours now)
         if event.input.is_attached and (event.input.id or "").startswith("field-"):
             self.check(row_key(event.input.id))
+            self.post_message(self.Changed())
+
+    def on_selection_list_selected_changed(self, event: SelectionList.SelectedChanged
+                                           ) -> None:
+        checklist = event.selection_list
+        if isinstance(checklist, ProtocolChecklist) and checklist.is_attached:
+            key = row_key(checklist.id or "")
+            self.query_one(f"#{count_id(key)}", Label).update(checked_count(checklist))
+            self.check(key)
+            self.post_message(self.Changed())
 
     # -- validation ----------------------------------------------------------------------
     def show_error(self, key: str, message: str) -> None:
@@ -188,14 +225,16 @@ class ConfigForm(VerticalScroll):
         self.show_error(key, message)
         return message
 
-    def config(self) -> Any:
-        """The validated config; on a mistake the row's message is shown (its section
-        opened, the row focused) and the message re-raised as a `UserError`."""
+    def config(self, reveal: bool = True) -> Any:
+        """The validated config; on a mistake the row's message is shown (with `reveal`,
+        its section opened and the row focused) and the message re-raised as a
+        `UserError`."""
         keys = self.keys()
         errors = {key: message for key in keys if (message := self.check(key))}
         if errors:
             first = next(iter(errors))
-            self._reveal(first)
+            if reveal:
+                self._reveal(first)
             raise UserError(errors[first])
         try:
             return build_config(self.config_class, self.raw_values())
@@ -203,7 +242,8 @@ class ConfigForm(VerticalScroll):
             key = message_key(str(exc), keys)
             if key:
                 self.show_error(key, str(exc))
-                self._reveal(key)
+                if reveal:
+                    self._reveal(key)
             raise UserError(str(exc)) from None
 
     def _reveal(self, key: str) -> None:

@@ -33,3 +33,13 @@ async def wait_until(pilot, condition, timeout: float = 20.0) -> None:
         if time.monotonic() > deadline:
             raise AssertionError("condition not met in time")
         await pilot.pause(0.05)
+
+
+async def open_demo(app, pilot):
+    """The demo's Configure screen, opened as Enter on Home opens it."""
+    from console.tui.screens.configure import ConfigureScreen
+
+    app.open_configure("demo")
+    await pilot.pause()
+    assert isinstance(app.screen, ConfigureScreen)
+    return app.screen

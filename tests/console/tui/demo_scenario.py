@@ -2,14 +2,18 @@
 
 It stands in for the real scenarios (which train for seconds to minutes) so the TUI tests
 exercise every view — n-way, confusion, accuracy/time, win/draw/lose, live Q-table,
-frames, plots — in well under a second.
+frames, plots — in well under a second. Its `protocols` field lists the protocols of
+`demo_protocols` (its run ignores them); `TIMED` is the same scenario with a `read`, so
+the Configure screen estimates its wall time (`timed_registry()`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 
+import demo_protocols  # noqa: F401  (registers the demo's protocols)
 import numpy as np
 
 from common.errors import UserError
@@ -18,7 +22,7 @@ from common.registry import Registry
 from executors import Execution
 from scenarios import Events, Figure, Result, Scenario
 from scenarios.components import Component
-from scenarios.fields import component, setting
+from scenarios.fields import component, protocol_list, setting
 
 ACTIONS = ("rock", "paper", "scissors")
 
@@ -31,6 +35,8 @@ class DemoConfig:
                            choices=("toy", "noisy"))
     recognizer: Component = component("nearest-mean", "classifies the episodes (the demo "
                                       "never trains it)", needs=("fit", "predict"))
+    protocols: tuple[str, ...] = protocol_list(("warm-up", "episodes"), "what the demo "
+                                               "would evaluate (its run does none)", "demo")
     episodes: int = setting(6, "episodes played", "protocol", AT_LEAST_ONE)
     gamma: float = setting(0.1, "discount of the toy Q update", "protocol", FRACTION)
     learning_rate: float = setting(0.5, "step of the toy Q update", "protocol", POSITIVE)
@@ -102,12 +108,29 @@ SCENARIO = Scenario(
     name="demo", title="Demo scenario for the console tests", paper="none (test fixture)",
     summary="reports a live Q-table, a frame, a plot and one table of every kind",
     config_class=DemoConfig, run=run,
-    presets={"quick": {"episodes": 4},
+    presets={"quick": {"episodes": 4, "protocols": ["warm-up"]},
              "paper": {"episodes": 50, "recognizer": "triplet-cnn",
-                       "recognizer.max_epochs": 5}},
+                       "recognizer.max_epochs": 5,
+                       "protocols": ["warm-up", "episodes", "league"]}},
+    preset_seconds={"quick": 2.4, "paper": 260.0},
     key_metric="accuracy",
     aliases={"discount": "gamma"},  # an earlier version's name, as real scenarios keep theirs
 )
+
+
+def read(config: DemoConfig, executor, events: Events) -> dict:
+    """The data the protocols would work on: the noisy set has two sessions."""
+    return {"sessions": 2 if config.dataset == "noisy" else 1}
+
+
+TIMED = dataclasses.replace(SCENARIO, read=read)
+
+
+def timed_registry() -> Registry[Scenario]:
+    """The demo with a `read`: its Configure screen shows an estimate."""
+    reg: Registry[Scenario] = Registry("scenario")
+    reg.register("demo", "demo_scenario:TIMED")
+    return reg
 
 
 def registry() -> Registry[Scenario]:

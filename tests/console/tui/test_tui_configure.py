@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from conftest import open_demo
 from textual.widgets import Collapsible, Input, Select, Switch
 
 from console.tui.screens.configure import ConfigureScreen
@@ -14,13 +15,6 @@ from console.tui.widgets.config_form import ConfigForm, message_key
 from console.tui.widgets.form_rows import component_choices
 from scenarios.components import init_defaults, registry
 from scenarios.fields import SECTIONS, describe
-
-
-async def open_demo(app, pilot) -> ConfigureScreen:
-    app.open_configure("demo")
-    await pilot.pause()
-    assert isinstance(app.screen, ConfigureScreen)
-    return app.screen
 
 
 def text(widget) -> str:

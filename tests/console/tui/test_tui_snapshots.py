@@ -1,5 +1,5 @@
-"""Snapshots (pytest-textual-snapshot) of Home, Configure, a results view and the Q-table
-heat grid.
+"""Snapshots (pytest-textual-snapshot) of Home, Configure (and its protocols checklist), a
+results view and the Q-table heat grid.
 
 Update them after an intended change with `pytest tests/console/tui --snapshot-update`
 and look at the SVGs in `__snapshots__/` before committing.
@@ -46,6 +46,20 @@ def test_configure(snap_compare, app):
         await wait_until(pilot, lambda: bool(app.screen.query("#field-recognizer")))
 
     assert snap_compare(app, terminal_size=(80, 24), run_before=opened)
+
+
+def test_configure_protocols(snap_compare, app):
+    """At 100 columns: the preset's protocols and time under the bar, and the protocols
+    checklist, each protocol's help on its line, the unchecked ones' boxes empty."""
+
+    async def opened(pilot) -> None:
+        app.open_configure("demo")
+        await wait_until(pilot, lambda: bool(app.screen.query("#field-protocols")))
+        app.screen.query_one("#section-data").collapsed = True
+        app.screen.query_one("#section-components").collapsed = True
+        await pilot.pause()
+
+    assert snap_compare(app, terminal_size=(100, 30), run_before=opened)
 
 
 def test_n_way_results_view(snap_compare):
