@@ -78,7 +78,7 @@ def _library_model(library: SignLibrary, args: argparse.Namespace,
                                           run.open_set), spec, run.reading.record())
     spec = _embedder_spec(args)
     print(f"hri: new library: the {args.preset} preset's embedder ({spec.name}) from the "
-          "cache, else trained (about two minutes on two free cores, once; a quick "
+          "cache, else trained (about two minutes on two free cores, once; a standard "
           "teach-a-sign run keeps its own)", file=sys.stderr)
     return library_embedder(library, spec=spec)
 

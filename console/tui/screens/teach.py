@@ -96,7 +96,7 @@ class TeachScreen(Screen):
                   "Auslan run)  2. type its name, Teach (ctrl+t)  3. pick another "
                   "take or performer, Recognise (ctrl+r): the robot performs what it "
                   "recognised.  The first Teach trains the library's embedder (about "
-                  "two minutes on two free cores, once: then it is cached; after a quick "
+                  "two minutes on two free cores, once: then it is cached; after a standard "
                   "teach-a-sign run it is that run's).")
 
     # -- reading the form ----------------------------------------------------------------
