@@ -260,3 +260,22 @@ def test_every_protocol_on_roshambo(roshambo_run):
     assert events.progress_calls[-1][0] == events.progress_calls[-1][1]
     assert WHOLE not in [p["windows_per_gesture"]
                          for p in result.tables["roshambo_calibration_curve"]]
+
+
+@pytest.mark.slow
+def test_a_classic_pipeline_adapted_to_each_person_is_the_baseline_of_every_protocol(
+        data_dir):
+    """The field's strongest classic pipeline given the DCNN's unlabelled windows
+    (`adapt_features`): scored in leave-one-subject-out, calibration and interference, and
+    standardising a new person's features on their own windows lifts it (0.734 → 0.863 at
+    the roshambo preset; issue 35)."""
+    from rps_runs import ROSHAMBO, run_scenario
+
+    run = run_scenario({**ROSHAMBO, "data_dir": str(data_dir), "emg_baseline": "emg-htd-lda",
+                        "emg_baseline.adapt_features": True}, preset="roshambo")
+    m = run.result.metrics
+    key = "roshambo.emg-htd-lda"
+    assert m[f"{key}.loso_accuracy"] > m[f"{key}.loso_accuracy.not_adapted"] + 0.05
+    assert m[f"{key}.calibrated_accuracy"] > 0.5 and m[f"{key}.accuracy.clean"] > 0.5
+    assert all(any(k.startswith("emg-htd-lda") for k in run.result.tables[t][0])
+               for t in ("roshambo_loso", "roshambo_calibration", "roshambo_interference"))
