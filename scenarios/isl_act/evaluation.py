@@ -16,6 +16,7 @@ a few of the same (`CellProtocol`), so each cell is trained once whichever run t
 
 from __future__ import annotations
 
+from abc import abstractmethod
 from collections import Counter
 from collections.abc import Mapping
 from typing import Any
@@ -101,8 +102,9 @@ class CellProtocol(Protocol):
     """A protocol scored on held-out-performer cells (`cells`): it trains them (shared by
     key), and `--plan` lists a cell under the first selected protocol that scores it."""
 
+    @abstractmethod
     def cells(self, config: IslActConfig, data: IslData) -> list[Cell]:
-        raise NotImplementedError
+        """The cells this protocol scores."""
 
     def missing(self, config: IslActConfig, data: IslData) -> str:
         return single_performer(data)

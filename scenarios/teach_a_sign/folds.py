@@ -16,6 +16,7 @@ layout and metrics (`report_part`).
 from __future__ import annotations
 
 import importlib
+from abc import abstractmethod
 from collections.abc import Callable, Mapping
 from typing import Any
 
@@ -132,8 +133,9 @@ class FoldProtocol(TeachProtocol):
     groups: tuple[str, ...] = ("test", "train")
     reads = ("baselines",)
 
+    @abstractmethod
     def folds(self, config: Any, data: RunData) -> list[Fold]:
-        raise NotImplementedError
+        """The folds this protocol trains one network on each."""
 
     def metric(self, rec: str, group: str, n: int) -> str | None:
         return f"{self.kind}.{rec}.{n}way" if group == "test" else None
