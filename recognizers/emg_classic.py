@@ -38,7 +38,6 @@ from sklearn.ensemble import RandomForestClassifier
 from sklearn.pipeline import Pipeline
 from sklearn.preprocessing import StandardScaler
 from sklearn.svm import SVC
-from sklearn.utils import Tags
 from sklearn.utils.validation import check_is_fitted
 
 from common.errors import UserError
@@ -135,14 +134,6 @@ class _ClassicBase(EmgClassifier):
         "n_channels": AT_LEAST_ONE, "threshold": NON_NEGATIVE,
         "wamp_threshold": NON_NEGATIVE, "power_floor": NON_NEGATIVE, "C": POSITIVE,
         "n_estimators": AT_LEAST_ONE, "seed": NON_NEGATIVE}
-
-    def __sklearn_tags__(self) -> Tags:
-        tags = super().__sklearn_tags__()
-        tags.input_tags.three_d_array = True  # [n, n_channels, samples] windows as well
-        # energies, lengths and counts of a few arbitrary tabular columns (what the common
-        # checks feed it) drop their signs, so 0.83 training accuracy is not expected there
-        tags.classifier_tags.poor_score = True
-        return tags
 
     def _check_params(self) -> None:
         check_ranges(self)

@@ -37,7 +37,6 @@ from typing import ClassVar, Literal
 
 import numpy as np
 import torch
-from sklearn.utils import Tags
 from sklearn.utils.validation import check_is_fitted
 from torch import nn
 
@@ -148,14 +147,6 @@ class EmgCNN(EmgClassifier):
         self.pretrain = pretrain
         self.pretrain_epochs = pretrain_epochs
         self.calibration_epochs = calibration_epochs
-
-    def __sklearn_tags__(self) -> Tags:
-        tags = super().__sklearn_tags__()
-        tags.input_tags.three_d_array = True  # [n, n_channels, samples] windows as well
-        # a few epochs of a convolution over arbitrary tabular columns (what the common
-        # checks feed it) is not held to the 0.83 training accuracy of a real classifier
-        tags.classifier_tags.poor_score = True
-        return tags
 
     def _check_params(self) -> None:
         check_ranges(self)

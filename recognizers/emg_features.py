@@ -107,6 +107,15 @@ class EmgClassifier(ClassifierMixin, BaseEstimator):
         """Three activation patterns over 8 channels as noisy 8×100 windows, flattened."""
         return emg_example(seed)
 
+    def __sklearn_tags__(self) -> Tags:
+        tags = super().__sklearn_tags__()
+        tags.input_tags.three_d_array = True  # [n, n_channels, samples] windows as well
+        # features or a few epochs of a convolution over arbitrary tabular columns (what the
+        # common checks feed them) are not held to a real classifier's 0.83 training
+        # accuracy: energies, lengths and counts drop the columns' signs
+        tags.classifier_tags.poor_score = True
+        return tags
+
     def predict(self, X: np.ndarray) -> np.ndarray:
         proba = self.predict_proba(X)  # checks fitted before classes_ is read
         return self.classes_[np.argmax(proba, axis=1)]
@@ -129,14 +138,6 @@ class EmgTdLda(EmgClassifier):
         self.n_channels = n_channels
         self.threshold = threshold
         self.shrinkage = shrinkage
-
-    def __sklearn_tags__(self) -> Tags:
-        tags = super().__sklearn_tags__()
-        tags.input_tags.three_d_array = True
-        # energies, lengths and counts of a few arbitrary tabular columns (what the common
-        # checks feed it) drop their signs, so 0.83 training accuracy is not expected there
-        tags.classifier_tags.poor_score = True
-        return tags
 
     def _pipeline(self) -> Pipeline:
         if self.shrinkage not in ("auto", None):
